@@ -1,0 +1,102 @@
+cmake_minimum_required(VERSION 3.20)
+project(armtune VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ARMTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ARMTUNE_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
+option(ARMTUNE_BUILD_EXAMPLES "Build the examples" ON)
+option(ARMTUNE_NATIVE "Compile with -march=native (benchmarks; results stay deterministic per machine)" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(armtune_warnings INTERFACE)
+target_compile_options(armtune_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(ARMTUNE_NATIVE)
+  target_compile_options(armtune_warnings INTERFACE -march=native)
+endif()
+
+# armtune_add_module(<folder> <deps...>): one library target per folder, sources globbed
+# from <folder>/src, public headers under <folder>/include/armtune/<folder>.
+function(armtune_add_module folder)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/src/*.cpp)
+  if(NOT srcs)  # a module whose sources are still to come builds as an empty library
+    set(srcs ${CMAKE_CURRENT_BINARY_DIR}/armtune_${folder}_empty.cpp)
+    file(WRITE ${srcs} "")
+  endif()
+  add_library(armtune_${folder} ${srcs})
+  add_library(armtune::${folder} ALIAS armtune_${folder})
+  set_target_properties(armtune_${folder} PROPERTIES EXPORT_NAME ${folder})
+  target_include_directories(armtune_${folder} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${folder}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(armtune_${folder} PUBLIC ${ARGN} PRIVATE $<BUILD_INTERFACE:armtune_warnings>)
+  install(DIRECTORY ${folder}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# Dependencies point one way: plants <- toolkit <- optimisers <- analysis <- cli.
+armtune_add_module(plants Eigen3::Eigen tomlplusplus::tomlplusplus PkgConfig::ODE Threads::Threads)
+armtune_add_module(toolkit armtune_plants nlohmann_json::nlohmann_json)
+armtune_add_module(optimisers armtune_toolkit NLopt::nlopt Threads::Threads)
+armtune_add_module(analysis armtune_optimisers Ceres::ceres)
+
+add_library(armtune_all INTERFACE)
+add_library(armtune::armtune ALIAS armtune_all)
+set_target_properties(armtune_all PROPERTIES EXPORT_NAME armtune)
+target_link_libraries(armtune_all INTERFACE armtune_plants armtune_toolkit armtune_optimisers armtune_analysis)
+
+# Version and git revision baked into run records.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE ARMTUNE_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ARMTUNE_GIT_REV)
+  set(ARMTUNE_GIT_REV "unknown")
+endif()
+target_compile_definitions(armtune_toolkit PRIVATE
+  ARMTUNE_VERSION="${PROJECT_VERSION}" ARMTUNE_GIT_REV="${ARMTUNE_GIT_REV}")
+
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/toolkit/cli/*.cpp)
+add_executable(armtune_cli ${cli_srcs})
+set_target_properties(armtune_cli PROPERTIES OUTPUT_NAME armtune)
+target_link_libraries(armtune_cli PRIVATE armtune::armtune CLI11::CLI11 armtune_warnings)
+
+install(TARGETS armtune_plants armtune_toolkit armtune_optimisers armtune_analysis armtune_all
+  EXPORT armtuneTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS armtune_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT armtuneTargets NAMESPACE armtune:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/armtune)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/armtuneConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/armtuneConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/armtune)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/armtuneConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/armtuneConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/armtuneConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/armtune)
+
+if(ARMTUNE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ARMTUNE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

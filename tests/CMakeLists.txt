@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test program per tests/test_<module>_<topic>.cpp; it links only its module (and what that
+# module depends on), so a module's tests build without the folders above it.
+file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${test_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX MATCH "^test_([a-z]+)_" _ ${name})
+  set(module ${CMAKE_MATCH_1})
+  add_executable(${name} ${src})
+  if(module STREQUAL "cli")
+    target_link_libraries(${name} PRIVATE armtune::armtune)
+    add_dependencies(${name} armtune_cli)
+  elseif(module MATCHES "^(plants|toolkit|optimisers|analysis)$")
+    target_link_libraries(${name} PRIVATE armtune_${module})
+  else()
+    message(FATAL_ERROR "${name}: test files are named test_<plants|toolkit|optimisers|analysis|cli>_<topic>.cpp")
+  endif()
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock armtune_warnings)
+  target_compile_definitions(${name} PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ARMTUNE_CLI="${CMAKE_BINARY_DIR}/bin/armtune")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,0 +1,113 @@
+// Config reading and arm loading: every bad value stops with one message naming file, key and
+// the allowed range; the shipped UR3 file equals the SPEC numbers (tests/arm_fixtures.hpp).
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "arm_fixtures.hpp"
+#include "armtune/plants/arm_loader.hpp"
+
+using namespace armtune;
+
+namespace {
+const std::string kUr3 = std::string(ARMTUNE_SOURCE_DIR) + "/configs/arms/ur3.toml";
+
+std::string error_of(const std::string& path, const std::vector<std::string>& sets) {
+  try {
+    load_arm(path, sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(ArmLoader, ShippedUr3MatchesSpecNumbers) {
+  const ArmModel m = load_arm(kUr3);
+  const ArmModel ref = test::ur3_nominal();
+  ASSERT_EQ(m.dof(), 6);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_DOUBLE_EQ(m.links[i].d, ref.links[i].d) << i;
+    EXPECT_DOUBLE_EQ(m.links[i].a, ref.links[i].a) << i;
+    EXPECT_DOUBLE_EQ(m.links[i].alpha, ref.links[i].alpha) << i;
+    EXPECT_DOUBLE_EQ(m.links[i].mass, ref.links[i].mass) << i;
+    EXPECT_TRUE(m.links[i].com.isApprox(ref.links[i].com)) << i;
+    EXPECT_LT((m.links[i].inertia - ref.links[i].inertia).norm(), 1e-10) << i;
+  }
+  EXPECT_TRUE(m.effort_limit.isApprox(ref.effort_limit));
+  EXPECT_TRUE(m.velocity_limit.isApprox(ref.velocity_limit));
+  EXPECT_TRUE(m.friction.coulomb.isApprox(ref.friction.coulomb));
+  EXPECT_DOUBLE_EQ(m.gravity.z(), -9.81);
+}
+
+TEST(ArmLoader, BadValuesNameFileKeyAndRange) {
+  struct Case {
+    std::string set, expect;
+  };
+  const std::vector<Case> cases = {
+      {"link[1].mass=-1", "link[1].mass"},
+      {"limits.effort=[1,2,3]", "must have 6"},
+      {"gravity=[0,0]", "gravity"},
+      {"link[0].inertia=[1,1,3,0,0,0]", "triangle inequality"},
+      {"link[0].inertia=[1,-1,1,0,0,0]", "not positive definite"},
+      {"friction.smoothing=nan", "friction.smoothing"},
+      {"friction.bogus=1", "unknown key"},
+      {"limits.velocity=\"fast\"", "limits.velocity"},
+  };
+  for (const auto& c : cases) {
+    // link[i] is not a dotted path: emulate by writing a modified copy of the file.
+    std::string err;
+    if (c.set.rfind("link[", 0) == 0) {
+      std::ifstream in(kUr3);
+      std::string text((std::istreambuf_iterator<char>(in)), {});
+      const auto eq = c.set.find('=');
+      const std::string key = c.set.substr(c.set.find('.') + 1, eq - c.set.find('.') - 1);
+      const int idx = c.set[5] - '0';
+      std::size_t pos = 0;
+      for (int k = 0; k <= idx; ++k) pos = text.find("[[link]]", pos + 1);
+      pos = text.find("\n" + key + " =", pos);
+      const std::size_t end = text.find('\n', pos + 1);
+      text.replace(pos, end - pos, "\n" + key + " = " + c.set.substr(eq + 1));
+      const std::string tmp = ::testing::TempDir() + "/bad_arm.toml";
+      std::ofstream(tmp) << text;
+      err = error_of(tmp, {});
+      EXPECT_NE(err.find(tmp), std::string::npos) << err;
+    } else {
+      err = error_of(kUr3, {c.set});
+      EXPECT_NE(err.find("ur3.toml"), std::string::npos) << err;
+    }
+    EXPECT_NE(err.find(c.expect), std::string::npos) << c.set << " -> " << err;
+  }
+}
+
+TEST(ConfigReader, RangesAndBroadcast) {
+  auto doc = ConfigDoc::parse("a = 0.5\nb = [1, 2, 3]\nc = 2\n[t]\nx = 1\n", "mem.toml");
+  ConfigNode r = doc->root();
+  EXPECT_DOUBLE_EQ(r.number("a", Range::open(0, 1)), 0.5);
+  EXPECT_EQ(r.vector("b", 3, Range::positive())[2], 3.0);
+  EXPECT_EQ(r.vector("c", 4, Range::positive())[3], 2.0);
+  EXPECT_THROW(r.vector("b", 4, Range::positive()), ConfigError);
+  EXPECT_THROW(r.number("a", Range::open(0.5, 1)), ConfigError);
+  EXPECT_THROW(doc->check_unknown(), ConfigError);  // t.x not read
+  r.child("t").number("x", Range::any());
+  EXPECT_NO_THROW(doc->check_unknown());
+}
+
+TEST(ConfigReader, OverridesAreValidatedAndMarked) {
+  auto doc = ConfigDoc::parse("[s]\nmu = 0.5\n", "mem.toml", {"s.mu=1.5", "s.new.deep=\"x\""});
+  try {
+    doc->root().child("s").number("mu", Range::open(0, 1));
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("mem.toml: s.mu (set with --set) = 1.5: must be in (0, 1)"), std::string::npos) << msg;
+  }
+  EXPECT_EQ(doc->root().child("s").child("new").string("deep"), "x");
+  EXPECT_THROW(ConfigDoc::parse("a = 1\n", "m", {"novalue"}), ConfigError);
+}
+
+TEST(ConfigReader, ParseVector) {
+  EXPECT_EQ(parse_vector("0.1,-0.5, 3", "--q").size(), 3);
+  EXPECT_THROW(parse_vector("0.1,abc", "--q"), ConfigError);
+  EXPECT_THROW(parse_vector("0.1,nan", "--q"), ConfigError);
+}
