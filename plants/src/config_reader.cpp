@@ -253,18 +253,60 @@ std::vector<double> ConfigNode::list(const std::string& key, const Range& range,
 // ---------------------------------------------------------------------------------------------
 ConfigDoc::~ConfigDoc() = default;
 
-std::shared_ptr<ConfigDoc> ConfigDoc::load(const std::string& path, const std::vector<std::string>& overrides) {
-  std::shared_ptr<ConfigDoc> doc(new ConfigDoc());
-  doc->file_ = path;
+namespace {
+// Deep merge: values of `top` replace those of `base`; tables merge key by key.
+void merge_into(toml::table& base, const toml::table& top) {
+  for (auto&& [k, node] : top) {
+    toml::node* existing = base.get(k.str());
+    if (existing && existing->is_table() && node.is_table())
+      merge_into(*existing->as_table(), *node.as_table());
+    else
+      base.insert_or_assign(k.str(), node);
+  }
+}
+
+toml::table parse_with_base(const std::string& path, int depth) {
+  if (depth > 8) throw ConfigError(path + ": base: more than 8 nested base files (a cycle?)");
   if (!std::filesystem::exists(path)) throw ConfigError(path + ": no such file");
+  toml::table t;
   try {
-    doc->table_ = std::make_unique<toml::table>(toml::parse_file(path));
+    t = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     throw ConfigError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
                       std::string(e.description()));
   }
+  const toml::node* base = t.get("base");
+  if (!base) return t;
+  if (!base->is_string()) throw ConfigError(path + ": base: must be the path of a config file (a string)");
+  std::filesystem::path bp(base->value_or(std::string()));
+  if (bp.is_relative()) bp = std::filesystem::path(path).parent_path() / bp;
+  toml::table merged = parse_with_base(bp.lexically_normal().string(), depth + 1);
+  t.erase("base");
+  merge_into(merged, t);
+  return merged;
+}
+}  // namespace
+
+std::shared_ptr<ConfigDoc> ConfigDoc::load(const std::string& path, const std::vector<std::string>& overrides) {
+  std::shared_ptr<ConfigDoc> doc(new ConfigDoc());
+  doc->file_ = path;
+  doc->table_ = std::make_unique<toml::table>(parse_with_base(path, 0));
   for (const auto& o : overrides) doc->apply_override(o);
   return doc;
+}
+
+void ConfigDoc::merge(const std::string& prefix, const ConfigDoc& other, const std::vector<std::string>& skip_keys) {
+  toml::table* t = table_.get();
+  std::stringstream ss(prefix);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (!t->get(p)) t->insert(p, toml::table{});
+    toml::node* n = t->get(p);
+    if (!n->is_table()) throw ConfigError(file_ + ": " + prefix + ": is not a table");
+    t = n->as_table();
+  }
+  toml::table top = *other.table_;
+  for (const auto& k : skip_keys) top.erase(k);
+  merge_into(*t, top);
 }
 
 std::shared_ptr<ConfigDoc> ConfigDoc::parse(const std::string& text, const std::string& name,

@@ -94,7 +94,9 @@ class ConfigNode {
 class ConfigDoc {
  public:
   // Parses `path`, then applies `overrides` ("dotted.key=value", the value parsed as TOML,
-  // else taken as a string). Throws ConfigError on a missing file or a syntax error.
+  // else taken as a string). A top-level `base = "other.toml"` (relative to the file) loads
+  // that file first and merges this one over it, table by table. Throws ConfigError on a
+  // missing file or a syntax error.
   static std::shared_ptr<ConfigDoc> load(const std::string& path,
                                          const std::vector<std::string>& overrides = {});
   static std::shared_ptr<ConfigDoc> parse(const std::string& text, const std::string& name,
@@ -112,6 +114,10 @@ class ConfigDoc {
   std::string to_toml() const;
   // The document as JSON text, for run records.
   std::string to_json() const;
+
+  // Merges `other` over the table at dotted `prefix` (created if missing), e.g. a parameter
+  // file over controllers.rbf-iitsmc.
+  void merge(const std::string& prefix, const ConfigDoc& other, const std::vector<std::string>& skip_keys = {});
 
   void mark(const std::string& key_path) { used_.insert(key_path); }
   bool overridden(const std::string& key_path) const { return overridden_.count(key_path) > 0; }

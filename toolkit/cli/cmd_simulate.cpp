@@ -1,0 +1,89 @@
+// armtune simulate: one closed-loop run of the configured scenario (issues 2–3).
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/run_record.hpp"
+#include "commands.hpp"
+#include "plots.hpp"
+#include "progress.hpp"
+
+namespace armtune::cli {
+
+namespace {
+
+struct SimulateOptions {
+  ExperimentArgs x;
+  std::string out = "out/simulate";
+  bool plots = false;
+};
+
+int run_simulate(const SimulateOptions& o) {
+  LoadOptions lo;
+  lo.overrides = o.x.sets;
+  lo.controller = o.x.controller;
+  lo.plant = o.x.plant;
+  lo.params_file = o.x.params;
+  const Experiment x = load_experiment(o.x.config, lo);
+  ClosedLoop loop = x.make_loop();
+  RunOptions ro;
+  ro.record = true;
+  ro.decimation = x.decimation;
+  Progress progress("simulate " + x.controller + " on the " + x.plant.kind + " plant, " +
+                    std::to_string(x.scenario.horizon) .substr(0, 5) + " s");
+  ro.progress = [&](double f) { progress.update(f); };
+  const RunResult r = loop.run(x.selected(), ro);
+  const double wall = progress.elapsed();
+  progress.done(r.status);
+
+  nlohmann::json rec = record_head("simulate", x);
+  rec["params_file"] = o.x.params;
+  rec["parameters"] = nlohmann::json::object();
+  for (const std::string& name : tunable_parameters(x.controller)) {
+    const ControllerSpec& s = x.selected();
+    if (is_per_joint(x.controller, name)) {
+      std::vector<double> v;
+      for (int i = 0; i < x.nominal.dof(); ++i) v.push_back(get_parameter(s, name, i));
+      rec["parameters"][name] = v;
+    } else {
+      rec["parameters"][name] = get_parameter(s, name, -1);
+    }
+  }
+  rec.update(result_json(r));
+  rec["wall_seconds"] = wall;
+  rec["us_per_tick"] = r.ticks > 0 ? 1e6 * wall / static_cast<double>(r.ticks) : 0.0;
+  write_file_atomic(o.out + "/timeseries.csv", timeseries_csv(r.trace));
+  write_file_atomic(o.out + "/record.json", rec.dump(2) + "\n");
+
+  std::printf("%s on the %s plant: %s%s%s, J = %.6g (J_ss %.4g, J_tv %.4g, J_os %.4g, J_ts %.4g)\n",
+              x.controller.c_str(), x.plant.kind.c_str(), r.status.c_str(), r.reason.empty() ? "" : ": ",
+              r.reason.c_str(), r.J, r.cost.J_ss, r.cost.J_tv, r.cost.J_os, r.cost.J_ts);
+  std::printf("%-6s %12s %12s %12s %12s %12s %12s\n", "joint", "max|e|", "mae_ss", "max|e|_ss", "chatter_pp",
+              "recovery_s", "max|tau|");
+  for (std::size_t i = 0; i < r.metrics.size(); ++i) {
+    const JointMetrics& m = r.metrics[i];
+    std::printf("%-6zu %12.4e %12.4e %12.4e %12.4e %12.4f %12.4f\n", i + 1, m.max_abs_e, m.mae_ss, m.max_abs_e_ss,
+                m.chatter_pp, m.recovery_time, m.max_abs_tau);
+  }
+  std::printf("wrote %s/record.json and %s/timeseries.csv (%.2f s wall, %.2f us per control tick)\n",
+              o.out.c_str(), o.out.c_str(), wall, rec["us_per_tick"].get<double>());
+  if (o.plots) {
+    const std::vector<std::string> figs = plot_run(o.out, x.controller, x.nominal.dof(), x.scenario.impact_times());
+    for (const auto& f : figs) std::printf("figure %s\n", f.c_str());
+  }
+  return r.status == "ok" ? 0 : 1;
+}
+
+}  // namespace
+
+void register_simulate(Registry& r) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* sub = r.app->add_subcommand("simulate", "Run the closed loop of one controller on the configured scenario");
+  add_experiment_options(sub, o->x, true);
+  sub->add_option("--out", o->out, "Output directory (record.json, timeseries.csv)")->capture_default_str();
+  sub->add_flag("--plots", o->plots, "Write PNG figures (gnuplot): tracking, errors, torques");
+  r.add(sub, [o] { return run_simulate(*o); });
+}
+
+}  // namespace armtune::cli

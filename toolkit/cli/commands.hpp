@@ -1,0 +1,41 @@
+// The armtune command line: one file per command, each registering its sub-command here.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace armtune::cli {
+
+// A sub-command's action returns the process exit code (0 ok; 2 bad input; others per command).
+using Action = std::function<int()>;
+
+// Each register_* adds one sub-command to `app` and stores its action in `actions` under the
+// sub-command's name.
+struct Registry {
+  CLI::App* app;
+  std::vector<std::pair<CLI::App*, Action>> actions;
+  void add(CLI::App* sub, Action a) { actions.emplace_back(sub, std::move(a)); }
+};
+
+void register_dynamics(Registry& r);
+void register_simulate(Registry& r);
+
+// Options every experiment command shares.
+struct ExperimentArgs {
+  std::string config;
+  std::string controller;
+  std::string plant;
+  std::string params;
+  std::vector<std::string> sets;
+};
+// Adds --config (required), --plant, --set and, when `with_controller`, --controller and
+// --params.
+void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller);
+
+// Adds the common `--set key=value` option (repeatable) to a sub-command.
+void add_set_option(CLI::App* sub, std::vector<std::string>& sets);
+
+}  // namespace armtune::cli

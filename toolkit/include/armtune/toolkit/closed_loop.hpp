@@ -1,0 +1,92 @@
+// The sampled-data closed loop of SPEC §5: at each control tick t_k = k T_c read q, dq (with the
+// optional sensor noise), compute tau (the controller integrates its own states over T_c),
+// apply the optional delay and saturation, hold tau while the plant advances T_c.
+// Each tick k is a sample held over [t_k, t_k + T_c) — the convention of metrics.hpp — and
+// e = q − q_d is the TRUE error (not the measured one).
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "armtune/plants/plant.hpp"
+#include "armtune/toolkit/controller.hpp"
+#include "armtune/toolkit/cost_terms.hpp"
+#include "armtune/toolkit/metrics.hpp"
+#include "armtune/toolkit/scenario.hpp"
+
+namespace armtune {
+
+// SPEC §6: weights, and the infeasibility rule. A run whose cost passes `ceiling`, that
+// diverges, produces non-finite values or leaves its state bounds stops and scores
+//   penalty · (2 − t_stop / T)   (> penalty >= ceiling > any feasible cost),
+// so an earlier failure ranks worse and every failure ranks below every feasible run.
+struct CostSettings {
+  CostWeights weights;
+  double ceiling = 0.0;
+  double penalty = 0.0;
+};
+
+struct RunOptions {
+  bool record = false;  // keep the signals (metrics, timeseries); off for tuning
+  int decimation = 1;   // keep every k-th tick in the decimated trace
+  // Early termination: stop as soon as the cost's lower bound exceeds this (SPEC §6); the
+  // result is then `truncated` with J = that lower bound (> bound).
+  double bound = std::numeric_limits<double>::infinity();
+  int bound_check_ticks = 64;  // how often the lower bound is compared (ticks)
+  // Called about every 1 % of the horizon with the fraction done (progress output).
+  std::function<void(double)> progress;
+};
+
+// Signals of a recorded run. Full-rate e and tau (every tick) feed the metrics; the decimated
+// columns feed timeseries.csv.
+struct Trace {
+  double dt = 0.0;
+  SampleMatrix e_full, tau_full;                 // ticks × n
+  std::vector<double> t;                         // decimated times, s
+  SampleMatrix q, dq, q_ref, e, tau, s;          // decimated, rows × n (s empty without surface)
+  Eigen::Index rows = 0;
+};
+
+struct RunResult {
+  std::string status = "ok";  // "ok" | "diverged" | "truncated"
+  std::string reason;         // why a run stopped early
+  double t_stop = 0.0;        // s, time reached
+  long ticks = 0;
+  double J = 0.0;             // the cost used for ranking (penalty when diverged)
+  CostBreakdown cost;         // the terms (of the part that ran)
+  std::vector<JointMetrics> metrics;  // when recorded
+  Trace trace;                        // when recorded
+  bool truncated() const { return status == "truncated"; }
+  bool diverged() const { return status == "diverged"; }
+};
+
+// One closed loop: owns the plant (built once) and reuses it for every run. Not thread-safe:
+// give each thread its own ClosedLoop.
+class ClosedLoop {
+ public:
+  ClosedLoop(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario,
+             const PlantSettings& plant, const MetricsSettings& metrics, const CostSettings& cost);
+  RunResult run(const ControllerSpec& spec, const RunOptions& options);
+  const Scenario& scenario() const { return scenario_; }
+  const MetricsSettings& metrics_settings() const { return metrics_; }
+  long ticks() const { return ticks_; }
+
+ private:
+  ArmModel nominal_, true_;
+  Scenario scenario_;
+  PlantSettings plant_settings_;
+  MetricsSettings metrics_;
+  CostSettings cost_;
+  std::unique_ptr<Plant> plant_;
+  long ticks_;
+  CostAccumulator accumulator_;
+  // per-tick work vectors (n)
+  Eigen::VectorXd q_d_, dq_d_, ddq_d_, q_meas_, dq_meas_, tau_cmd_, tau_, e_;
+  Eigen::MatrixXd delay_line_;  // n × (delay + 1)
+};
+
+}  // namespace armtune

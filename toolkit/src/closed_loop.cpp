@@ -1,0 +1,185 @@
+#include "armtune/toolkit/closed_loop.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace armtune {
+
+namespace {
+std::string joint_reason(const char* what, Eigen::Index i, double value, double limit) {
+  std::ostringstream os;
+  os.precision(4);
+  os << what << " of joint " << (i + 1) << " reached " << value << " (bound " << limit << ")";
+  return os.str();
+}
+}  // namespace
+
+ClosedLoop::ClosedLoop(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario,
+                       const PlantSettings& plant, const MetricsSettings& metrics, const CostSettings& cost)
+    : nominal_(nominal),
+      true_(true_model),
+      scenario_(scenario),
+      plant_settings_(plant),
+      metrics_(metrics),
+      cost_(cost),
+      plant_(make_plant(true_model, scenario.loads, plant)),
+      ticks_(std::lround(scenario.horizon / scenario.control_period)),
+      accumulator_(nominal.dof(), scenario.control_period, metrics, cost.weights) {
+  const int n = nominal.dof();
+  for (Eigen::VectorXd* v : {&q_d_, &dq_d_, &ddq_d_, &q_meas_, &dq_meas_, &tau_cmd_, &tau_, &e_}) v->setZero(n);
+  delay_line_.setZero(n, scenario.practical.delay_ticks + 1);
+  if (!(cost.penalty >= cost.ceiling && cost.ceiling > 0))
+    throw std::invalid_argument("cost: need 0 < ceiling <= penalty");
+}
+
+RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options) {
+  const int n = nominal_.dof();
+  const double Tc = scenario_.control_period;
+  const double T = static_cast<double>(ticks_) * Tc;
+  std::unique_ptr<Controller> controller = make_controller(spec, nominal_, Tc);
+  RunResult r;
+  const int dec = std::max(1, options.decimation);
+  if (options.record) {
+    r.trace.dt = Tc;
+    r.trace.e_full.setZero(ticks_, n);
+    r.trace.tau_full.setZero(ticks_, n);
+    const Eigen::Index rows = (ticks_ + dec - 1) / dec;
+    r.trace.t.reserve(static_cast<std::size_t>(rows));
+    for (SampleMatrix* m : {&r.trace.q, &r.trace.dq, &r.trace.q_ref, &r.trace.e, &r.trace.tau}) m->setZero(rows, n);
+    if (spec.law != "computed-torque") r.trace.s.setZero(rows, n);
+  }
+
+  // Initial state: q(0) = q_d(0) + e(0), dq(0) = dq_d(0) + ė(0).
+  scenario_.reference.evaluate(0.0, q_d_, dq_d_, ddq_d_);
+  plant_->reset(q_d_ + scenario_.initial_error, dq_d_ + scenario_.initial_rate_error, 0.0);
+  controller->reset();
+  accumulator_.reset(scenario_.initial_error, 0.0);
+  delay_line_.setZero();
+  std::mt19937_64 noise_rng(scenario_.noise_seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const PracticalEffects& pe = scenario_.practical;
+  const int delay = pe.delay_ticks;
+  const Eigen::VectorXd rate_bound = scenario_.max_rate_factor * true_.velocity_limit;
+
+  const long progress_every = std::max<long>(1, ticks_ / 100);
+  long k = 0;
+  for (; k < ticks_; ++k) {
+    if (options.progress && k % progress_every == 0) options.progress(static_cast<double>(k) / ticks_);
+    const double t = static_cast<double>(k) * Tc;
+    scenario_.reference.evaluate(t, q_d_, dq_d_, ddq_d_);
+    const Eigen::VectorXd& q = plant_->q();
+    const Eigen::VectorXd& dq = plant_->dq();
+    q_meas_ = q;
+    dq_meas_ = dq;
+    if (pe.noise_q_std > 0.0 || pe.noise_dq_std > 0.0) {
+      for (int i = 0; i < n; ++i) {
+        q_meas_[i] += pe.noise_q_std * normal(noise_rng);
+        dq_meas_[i] += pe.noise_dq_std * normal(noise_rng);
+      }
+    }
+    controller->compute(t, q_meas_, dq_meas_, q_d_, dq_d_, ddq_d_, tau_cmd_);
+    if (delay > 0) {
+      delay_line_.col(k % (delay + 1)) = tau_cmd_;
+      // the torque computed `delay` ticks ago; zero torque before the first one arrives
+      tau_ = delay_line_.col((k + 1) % (delay + 1));
+      if (k < delay) tau_.setZero();
+    } else {
+      tau_ = tau_cmd_;
+    }
+    if (pe.saturation) tau_ = tau_.cwiseMax(-true_.effort_limit).cwiseMin(true_.effort_limit);
+    e_ = q - q_d_;
+    if (!tau_.allFinite()) {
+      r.status = "diverged";
+      r.reason = "the controller produced a non-finite torque";
+      break;
+    }
+    accumulator_.add(t, e_, tau_);
+    if (options.record) {
+      r.trace.e_full.row(k) = e_.transpose();
+      r.trace.tau_full.row(k) = tau_.transpose();
+      if (k % dec == 0) {
+        const Eigen::Index row = k / dec;
+        r.trace.t.push_back(t);
+        r.trace.q.row(row) = q.transpose();
+        r.trace.dq.row(row) = dq.transpose();
+        r.trace.q_ref.row(row) = q_d_.transpose();
+        r.trace.e.row(row) = e_.transpose();
+        r.trace.tau.row(row) = tau_.transpose();
+        if (const Eigen::VectorXd* s = controller->surface(); s && r.trace.s.rows() > 0)
+          r.trace.s.row(row) = s->transpose();
+        r.trace.rows = row + 1;
+      }
+    }
+    if ((k + 1) % options.bound_check_ticks == 0) {
+      const double lower = accumulator_.lower_bound().J;
+      if (lower > cost_.ceiling) {
+        r.status = "diverged";
+        r.reason = "cost passed the feasibility ceiling " + std::to_string(cost_.ceiling);
+        ++k;
+        break;
+      }
+      if (lower > options.bound) {
+        r.status = "truncated";
+        r.reason = "cost lower bound passed the given bound";
+        ++k;
+        break;
+      }
+    }
+    plant_->advance(tau_, Tc);
+    const Eigen::VectorXd& qn = plant_->q();
+    const Eigen::VectorXd& dqn = plant_->dq();
+    if (!qn.allFinite() || !dqn.allFinite()) {
+      r.status = "diverged";
+      r.reason = "the plant state became non-finite";
+      ++k;
+      break;
+    }
+    bool out = false;
+    for (int i = 0; i < n && !out; ++i) {
+      const double ei = std::abs(qn[i] - q_d_[i]);
+      if (ei > scenario_.max_abs_error) {
+        r.status = "diverged";
+        r.reason = joint_reason("|e|", i, ei, scenario_.max_abs_error);
+        out = true;
+      } else if (std::abs(dqn[i]) > rate_bound[i]) {
+        r.status = "diverged";
+        r.reason = joint_reason("|dq|", i, std::abs(dqn[i]), rate_bound[i]);
+        out = true;
+      }
+    }
+    if (out) {
+      ++k;
+      break;
+    }
+  }
+  r.ticks = k;
+  r.t_stop = static_cast<double>(k) * Tc;
+  if (r.status == "ok") {
+    r.cost = accumulator_.finish();
+    r.J = r.cost.J;
+    if (!(r.J <= cost_.ceiling)) {
+      r.status = "diverged";
+      r.reason = "cost passed the feasibility ceiling " + std::to_string(cost_.ceiling);
+    }
+  } else {
+    r.cost = accumulator_.lower_bound();
+  }
+  if (r.status == "diverged") r.J = cost_.penalty * (2.0 - r.t_stop / T);
+  if (r.status == "truncated") r.J = r.cost.J;
+  if (options.record) {
+    if (r.ticks < ticks_) {
+      r.trace.e_full.conservativeResize(r.ticks, n);
+      r.trace.tau_full.conservativeResize(r.ticks, n);
+    }
+    if (r.ticks > 0) {
+      MetricsSettings ms = metrics_;
+      ms.impact_times.clear();
+      for (double ti : metrics_.impact_times)
+        if (ti < r.t_stop) ms.impact_times.push_back(ti);
+      r.metrics = compute_metrics(SignalView(Tc, r.trace.e_full, r.trace.tau_full, true_.effort_limit), ms);
+    }
+  }
+  return r;
+}
+
+}  // namespace armtune

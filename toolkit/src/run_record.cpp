@@ -1,0 +1,156 @@
+#include "armtune/toolkit/run_record.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <ode/ode.h>
+#include <toml++/toml.h>
+
+#ifndef ARMTUNE_VERSION
+#define ARMTUNE_VERSION "unknown"
+#endif
+#ifndef ARMTUNE_GIT_REV
+#define ARMTUNE_GIT_REV "unknown"
+#endif
+
+namespace armtune {
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  if (p.has_parent_path()) fs::create_directories(p.parent_path());
+  const fs::path tmp = p.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << content;
+    out.flush();
+    if (!out) {
+      out.close();
+      fs::remove(tmp);
+      throw std::runtime_error("cannot write " + tmp.string());
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, p, ec);
+  if (ec) {
+    fs::remove(tmp);
+    throw std::runtime_error("cannot move " + tmp.string() + " to " + path + ": " + ec.message());
+  }
+}
+
+nlohmann::json versions_json() {
+  nlohmann::json v;
+  v["armtune"] = ARMTUNE_VERSION;
+  v["git_revision"] = ARMTUNE_GIT_REV;
+  v["compiler"] = std::string("g++ ") + __VERSION__;
+  v["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+               std::to_string(EIGEN_MINOR_VERSION);
+  char conf[512] = {0};
+  std::snprintf(conf, sizeof(conf), "%s", dGetConfiguration());
+  v["ode"] = std::string("0.16 (") + conf + ")";
+  v["tomlplusplus"] = std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." +
+                      std::to_string(TOML_LIB_PATCH);
+  v["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                       std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                       std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+  return v;
+}
+
+nlohmann::json to_json_vector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+namespace {
+// JSON has no NaN/inf: a non-finite value (never expected) is written as null, not as a number.
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json result_json(const RunResult& r) {
+  nlohmann::json j;
+  j["status"] = r.status;
+  if (!r.reason.empty()) j["reason"] = r.reason;
+  j["t_stop"] = num(r.t_stop);
+  j["ticks"] = r.ticks;
+  nlohmann::json per = nlohmann::json::array();
+  for (const JointMetrics& m : r.metrics) {
+    per.push_back({{"mae_ss", num(m.mae_ss)},
+                   {"mae_ss_excl", num(m.mae_ss_excl)},
+                   {"max_abs_e", num(m.max_abs_e)},
+                   {"max_abs_e_ss", num(m.max_abs_e_ss)},
+                   {"rms_e", num(m.rms_e)},
+                   {"chatter_pp", num(m.chatter_pp)},
+                   {"torque_tv", num(m.torque_tv)},
+                   {"max_abs_tau", num(m.max_abs_tau)},
+                   {"saturated_time", num(m.saturated_time)},
+                   {"impact_peak", num(m.impact_peak)},
+                   {"recovery_time", num(m.recovery_time)},
+                   {"settling_time", num(m.settling_time)},
+                   {"overshoot", num(m.overshoot)}});
+  }
+  j["metrics"]["per_joint"] = per;
+  j["cost"] = {{"J", num(r.J)},
+               {"J_ss", num(r.cost.J_ss)},
+               {"J_tv", num(r.cost.J_tv)},
+               {"J_os", num(r.cost.J_os)},
+               {"J_ts", num(r.cost.J_ts)}};
+  if (r.status != "ok") j["cost"]["J_terms_of_partial_run"] = num(r.cost.J);
+  return j;
+}
+
+nlohmann::json record_head(const std::string& command, const Experiment& x) {
+  nlohmann::json j;
+  j["command"] = command;
+  j["config_path"] = x.config_path;
+  j["config"] = nlohmann::json::parse(x.doc->to_json());
+  j["seed"] = x.seed;
+  j["controller"] = x.controller;
+  j["plant"] = x.plant.kind;
+  j["versions"] = versions_json();
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  j["started_utc"] = buf;
+  return j;
+}
+
+std::string timeseries_csv(const Trace& tr) {
+  const Eigen::Index n = tr.q.cols();
+  std::string out;
+  out.reserve(static_cast<std::size_t>(tr.rows) * static_cast<std::size_t>(n) * 6 * 14 + 256);
+  out += "t";
+  auto head = [&](const char* name) {
+    for (Eigen::Index i = 0; i < n; ++i) out += std::string(",") + name + std::to_string(i + 1);
+  };
+  head("q");
+  head("dq");
+  head("qref");
+  head("e");
+  head("tau");
+  const bool has_s = tr.s.rows() > 0;
+  if (has_s) head("s");
+  out += "\n";
+  char buf[32];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof(buf), ",%.9g", v);
+    out += buf;
+  };
+  for (Eigen::Index r = 0; r < tr.rows; ++r) {
+    std::snprintf(buf, sizeof(buf), "%.6f", tr.t[static_cast<std::size_t>(r)]);
+    out += buf;
+    for (const SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau})
+      for (Eigen::Index i = 0; i < n; ++i) put((*m)(r, i));
+    if (has_s)
+      for (Eigen::Index i = 0; i < n; ++i) put(tr.s(r, i));
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace armtune
