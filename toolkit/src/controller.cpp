@@ -157,6 +157,7 @@ ControllerSpec read_controller(const ConfigNode& node, const std::string& law, i
     s.fractional.omega_h = f.number("omega_h", Range::positive());
     if (s.fractional.omega_h <= s.fractional.omega_b) f.fail("omega_h", "must be > omega_b");
     s.fractional.order = static_cast<int>(f.integer("order", 1, 50));
+    s.fractional.hold = f.string("hold", {"first_order", "zero_order"});
     s.fractional.refined_b = f.number("refined_b", Range::positive());
     s.fractional.refined_d = f.number("refined_d", Range::positive());
     s.fractional.memory = static_cast<int>(f.integer("memory", 0, 100000000));

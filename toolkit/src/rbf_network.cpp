@@ -1,0 +1,126 @@
+// SPEC §4: Gaussian RBF network and its sigma-modified weight law.
+#include "armtune/toolkit/rbf_network.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace armtune {
+
+namespace {
+std::string num(double v) { return std::to_string(v); }
+}  // namespace
+
+RbfNetwork::RbfNetwork(const RbfSettings& settings, int n, double period) : period_(period) {
+  if (n < 1) throw std::invalid_argument("rbf: n (inputs) must be >= 1, got " + std::to_string(n));
+  if (!(period > 0.0) || !std::isfinite(period))
+    throw std::invalid_argument("rbf: period T must be finite and > 0 s, got " + num(period));
+  if (!(settings.sigma >= 0.0) || !std::isfinite(settings.sigma))
+    throw std::invalid_argument("rbf.sigma must be finite and >= 0, got " + num(settings.sigma));
+  if (settings.gamma.size() != n)
+    throw std::invalid_argument("rbf.gamma must have n = " + std::to_string(n) + " entries, got " +
+                                std::to_string(settings.gamma.size()));
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!(settings.gamma[j] >= 0.0) || !std::isfinite(settings.gamma[j]))
+      throw std::invalid_argument("rbf.gamma[" + std::to_string(j) +
+                                  "] must be finite and >= 0, got " + num(settings.gamma[j]));
+
+  Eigen::Index m = 0;
+  if (settings.centres.size() > 0) {
+    if (settings.centres.cols() != n)
+      throw std::invalid_argument("rbf.centres must be m × n with n = " + std::to_string(n) +
+                                  " columns, got " + std::to_string(settings.centres.cols()));
+    if (!settings.centres.allFinite()) throw std::invalid_argument("rbf.centres must be finite");
+    m = settings.centres.rows();
+    centres_ = settings.centres.transpose();
+  } else {
+    if (settings.nodes < 1)
+      throw std::invalid_argument("rbf.nodes (m) must be >= 1, got " +
+                                  std::to_string(settings.nodes));
+    if (!std::isfinite(settings.centre_lo) || !std::isfinite(settings.centre_hi) ||
+        !(settings.centre_hi >= settings.centre_lo))
+      throw std::invalid_argument("rbf.centre_lo/centre_hi must be finite with hi >= lo, got [" +
+                                  num(settings.centre_lo) + ", " + num(settings.centre_hi) + "]");
+    m = settings.nodes;
+    centres_.resize(n, m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double c = m == 1 ? 0.5 * (settings.centre_lo + settings.centre_hi)
+                              : settings.centre_lo + static_cast<double>(i) *
+                                                         (settings.centre_hi - settings.centre_lo) /
+                                                         static_cast<double>(m - 1);
+      centres_.col(i).setConstant(c);
+    }
+  }
+  if (settings.widths.size() > 0) {
+    if (settings.widths.size() != m)
+      throw std::invalid_argument("rbf.widths must have m = " + std::to_string(m) +
+                                  " entries, got " + std::to_string(settings.widths.size()));
+    widths_ = settings.widths;
+  } else {
+    widths_.setConstant(m, settings.width);
+  }
+  for (Eigen::Index i = 0; i < m; ++i)
+    if (!(widths_[i] > 0.0) || !std::isfinite(widths_[i]))
+      throw std::invalid_argument("rbf.width (b_" + std::to_string(i) +
+                                  ") must be finite and > 0, got " + num(widths_[i]));
+  inv_two_b2_ = (2.0 * widths_.array().square()).inverse().matrix();
+
+  decay_.resize(n);
+  drive_.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double g = settings.gamma[j];
+    if (settings.sigma > 0.0) {
+      decay_[j] = std::exp(-g * settings.sigma * period);
+      drive_[j] = -std::expm1(-g * settings.sigma * period) / settings.sigma;
+    } else {
+      decay_[j] = 1.0;
+      drive_[j] = g * period;
+    }
+  }
+  weights_.setZero(m, n);
+  hidden_.setZero(m);
+  output_.setZero(n);
+}
+
+void RbfNetwork::reset() {
+  weights_.setZero();
+  hidden_.setZero();
+  output_.setZero();
+}
+
+void RbfNetwork::compute_hidden(const Eigen::Ref<const Eigen::VectorXd>& s) {
+  for (Eigen::Index i = 0; i < hidden_.size(); ++i)
+    hidden_[i] = std::exp(-(centres_.col(i) - s).squaredNorm() * inv_two_b2_[i]);
+}
+
+void RbfNetwork::apply_law(const Eigen::Ref<const Eigen::VectorXd>& s) {
+  for (Eigen::Index j = 0; j < weights_.cols(); ++j)
+    weights_.col(j) = decay_[j] * weights_.col(j) + (drive_[j] * s[j]) * hidden_;
+}
+
+const Eigen::VectorXd& RbfNetwork::evaluate(const Eigen::Ref<const Eigen::VectorXd>& s) {
+  compute_hidden(s);
+  output_.noalias() = weights_.transpose() * hidden_;
+  return output_;
+}
+
+void RbfNetwork::adapt(const Eigen::Ref<const Eigen::VectorXd>& s) {
+  compute_hidden(s);
+  apply_law(s);
+}
+
+const Eigen::VectorXd& RbfNetwork::evaluate_and_adapt(const Eigen::Ref<const Eigen::VectorXd>& s) {
+  compute_hidden(s);
+  output_.noalias() = weights_.transpose() * hidden_;
+  apply_law(s);
+  return output_;
+}
+
+void RbfNetwork::set_weights(const Eigen::Ref<const Eigen::MatrixXd>& w) {
+  if (w.rows() != weights_.rows() || w.cols() != weights_.cols())
+    throw std::invalid_argument("rbf weights must be " + std::to_string(weights_.rows()) + " × " +
+                                std::to_string(weights_.cols()));
+  weights_ = w;
+}
+
+}  // namespace armtune
