@@ -1,0 +1,61 @@
+#include "armtune/optimisers/aspso.hpp"
+
+#include "armtune/optimisers/swarm_core.hpp"
+
+namespace armtune {
+
+const char* to_string(SwarmState state) {
+  switch (state) {
+    case SwarmState::exploration:
+      return "exploration";
+    case SwarmState::exploitation:
+      return "exploitation";
+    case SwarmState::convergence:
+      return "convergence";
+    case SwarmState::stagnation:
+      return "stagnation";
+  }
+  return "-";
+}
+
+SwarmState aspso_state(double d_hat, std::size_t stall_count, const AspsoSettings& settings) {
+  if (d_hat > settings.theta_hi) return SwarmState::exploration;
+  if (d_hat > settings.theta_lo) return SwarmState::exploitation;
+  return stall_count < settings.c_max ? SwarmState::convergence : SwarmState::stagnation;
+}
+
+SwarmCoefficients aspso_coefficients(double d_hat, const AspsoSettings& s) {
+  return {s.w_min + (s.w_max - s.w_min) * d_hat, s.c1_min + (s.c1_max - s.c1_min) * d_hat,
+          s.c2_max - (s.c2_max - s.c2_min) * d_hat};
+}
+
+AspsoOptimizer::AspsoOptimizer(const AspsoSettings& settings) : settings_(settings) {
+  settings_.validate();
+}
+
+OptimizationResult AspsoOptimizer::minimize(const Objective& objective, const StopCriteria& stop,
+                                            std::uint64_t seed, const IterationCallback& cb) {
+  SwarmConfig config;
+  config.swarm_size = settings_.swarm_size;
+  config.velocity_clamp = settings_.velocity_clamp;
+  config.bound_handling = parse_bound_handling(settings_.bound_handling, "aspso.bound_handling");
+  config.early_termination = settings_.early_termination;
+  config.threads = settings_.threads;
+  config.mutate_fraction = settings_.mutate_fraction;
+  config.de_F = settings_.de_F;
+  const AspsoSettings s = settings_;
+  auto planner = [s](const SwarmStatus& status) {
+    const SwarmState state = aspso_state(status.diversity, status.stall_count, s);
+    const SwarmCoefficients k = aspso_coefficients(status.diversity, s);
+    SwarmMove move;
+    move.state = to_string(state);
+    move.w = k.w;
+    move.c1 = k.c1;
+    move.c2 = k.c2;
+    move.mutate = state == SwarmState::stagnation;
+    return move;
+  };
+  return run_swarm(objective, stop, seed, cb, config, planner);
+}
+
+}  // namespace armtune

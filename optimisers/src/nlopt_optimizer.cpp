@@ -1,0 +1,238 @@
+#include "armtune/optimisers/nlopt_optimizer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <nlopt.hpp>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "armtune/optimisers/swarm_core.hpp"
+
+namespace armtune {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// NLopt's random generator is shared; see the header.
+std::mutex& nlopt_rng_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+nlopt::algorithm parse_algorithm(const std::string& name) {
+  if (name == "GN_DIRECT_L") return nlopt::GN_DIRECT_L;
+  if (name == "GN_CRS2_LM") return nlopt::GN_CRS2_LM;
+  if (name == "GN_ISRES") return nlopt::GN_ISRES;
+  if (name == "GN_ESCH") return nlopt::GN_ESCH;
+  if (name == "GN_MLSL_LDS") return nlopt::GN_MLSL_LDS;
+  throw std::invalid_argument("unknown NLopt algorithm \"" + name +
+                              "\" (allowed: GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, GN_ESCH, "
+                              "GN_MLSL_LDS)");
+}
+
+// Everything the NLopt callback touches during one run.
+struct Run {
+  const Objective* objective = nullptr;
+  const StopCriteria* stop = nullptr;
+  const IterationCallback* cb = nullptr;
+  nlopt::opt* opt = nullptr;
+  std::size_t record_every = 1;
+  Clock::time_point start;
+  bool wall_limit = false;
+
+  std::vector<double> x;  // the point handed to the objective, clipped to [0,1]
+  OptimizationResult* result = nullptr;
+  double block_sum = 0.0;
+  std::size_t block_count = 0;
+  double best_at_last_record = std::numeric_limits<double>::infinity();
+  std::size_t no_improve = 0;
+
+  std::exception_ptr error;
+  const char* own_reason = nullptr;  // set when one of our criteria force-stopped the run
+
+  void emit_record() {
+    IterationRecord rec;
+    rec.iteration = result->log.size();
+    rec.evaluations = result->evaluations;
+    rec.best = result->best_value;
+    rec.mean = block_sum / static_cast<double>(block_count);
+    rec.wall_seconds = seconds_since(start);
+    block_sum = 0.0;
+    block_count = 0;
+    if (rec.iteration > 0) no_improve = rec.best < best_at_last_record ? 0 : no_improve + 1;
+    best_at_last_record = rec.best;
+    result->log.push_back(rec);
+    if (*cb) (*cb)(result->log.back());
+  }
+
+  const char* check_stop() const {
+    if (result->best_value <= stop->target_value) return "target";
+    if (result->evaluations >= stop->max_evaluations) return "max_evaluations";
+    const std::size_t iterations = result->log.empty() ? 0 : result->log.size() - 1;
+    if (block_count == 0 && !result->log.empty() && iterations >= stop->max_iterations)
+      return "max_iterations";
+    if (stop->stall_iterations > 0 && no_improve >= stop->stall_iterations) return "stall";
+    if (wall_limit && seconds_since(start) >= stop->max_wall_seconds) return "wall_time";
+    return nullptr;
+  }
+
+  double call(const double* xin) {
+    if (error || own_reason || result->evaluations >= stop->max_evaluations) {
+      // Never call the objective past a stop: NLopt may ask once more before it notices.
+      if (!error && !own_reason) own_reason = "max_evaluations";
+      opt->force_stop();
+      return HUGE_VAL;
+    }
+    try {
+      for (std::size_t k = 0; k < x.size(); ++k) x[k] = std::clamp(xin[k], 0.0, 1.0);
+      const Evaluation e =
+          objective->evaluate(x.data(), std::numeric_limits<double>::infinity(), 0);
+      ++result->evaluations;
+      if (e.value < result->best_value) {
+        result->best_value = e.value;
+        result->best_x = x;
+      }
+      block_sum += e.value;
+      ++block_count;
+      if (block_count == record_every) emit_record();
+      // max_evaluations is left to NLopt's own maxeval (stop reason from its result code).
+      const char* reason = check_stop();
+      if (reason != nullptr && std::string(reason) != "max_evaluations") {
+        own_reason = reason;
+        opt->force_stop();
+      }
+      return e.value;
+    } catch (...) {
+      error = std::current_exception();
+      opt->force_stop();
+      return HUGE_VAL;
+    }
+  }
+};
+
+double nlopt_callback(unsigned, const double* x, double*, void* data) {
+  return static_cast<Run*>(data)->call(x);
+}
+
+const char* reason_of(nlopt::result r) {
+  switch (r) {
+    case nlopt::MAXEVAL_REACHED:
+      return "max_evaluations";
+    case nlopt::MAXTIME_REACHED:
+      return "wall_time";
+    case nlopt::STOPVAL_REACHED:
+      return "target";
+    case nlopt::FTOL_REACHED:
+      return "nlopt:ftol_reached";
+    case nlopt::XTOL_REACHED:
+      return "nlopt:xtol_reached";
+    default:
+      return "nlopt:success";
+  }
+}
+
+}  // namespace
+
+NloptOptimizer::NloptOptimizer(const std::string& algorithm, const NloptSettings& settings)
+    : algorithm_(algorithm), settings_(settings) {
+  parse_algorithm(algorithm_);
+  settings_.validate();
+}
+
+OptimizationResult NloptOptimizer::minimize(const Objective& objective, const StopCriteria& stop,
+                                            std::uint64_t seed, const IterationCallback& cb) {
+  stop.validate();
+  const std::size_t d = objective.dimension();
+  if (d == 0) throw std::invalid_argument("objective dimension must be >= 1");
+  last_result_ = OptimizationResult{};
+  OptimizationResult& result = last_result_;
+  result.best_x.assign(d, 0.5);
+
+  Run run;
+  run.objective = &objective;
+  run.stop = &stop;
+  run.cb = &cb;
+  run.record_every = settings_.record_every;
+  run.start = Clock::now();
+  run.wall_limit = stop.max_wall_seconds > 0.0 && std::isfinite(stop.max_wall_seconds);
+  run.x.assign(d, 0.5);
+  run.result = &result;
+
+  const unsigned n = static_cast<unsigned>(d);
+  nlopt::opt opt(parse_algorithm(algorithm_), n);
+  run.opt = &opt;
+  opt.set_lower_bounds(std::vector<double>(d, 0.0));
+  opt.set_upper_bounds(std::vector<double>(d, 1.0));
+  opt.set_min_objective(nlopt_callback, &run);
+  // NLopt takes an int budget; beyond that our own guard in Run::call still holds.
+  opt.set_maxeval(static_cast<int>(
+      std::min<std::size_t>(stop.max_evaluations, std::numeric_limits<int>::max())));
+  if (run.wall_limit) opt.set_maxtime(stop.max_wall_seconds);
+  const nlopt::algorithm algo = parse_algorithm(algorithm_);
+  if (settings_.population > 0 &&
+      (algo == nlopt::GN_CRS2_LM || algo == nlopt::GN_ISRES || algo == nlopt::GN_ESCH)) {
+    opt.set_population(static_cast<unsigned>(settings_.population));
+  }
+  if (algo == nlopt::GN_MLSL_LDS) {
+    nlopt::opt local(nlopt::LN_BOBYQA, n);
+    local.set_lower_bounds(std::vector<double>(d, 0.0));
+    local.set_upper_bounds(std::vector<double>(d, 1.0));
+    local.set_xtol_rel(settings_.local_xtol_rel);
+    const std::size_t local_maxeval =
+        settings_.local_maxeval > 0 ? settings_.local_maxeval
+                                    : std::max<std::size_t>(4 * (d + 1), stop.max_evaluations / 10);
+    local.set_maxeval(
+        static_cast<int>(std::min<std::size_t>(local_maxeval, std::numeric_limits<int>::max())));
+    opt.set_local_optimizer(local);
+  }
+
+  std::vector<double> x0(d);
+  std::mt19937_64 rng(seed);
+  for (double& xi : x0) xi = uniform01(rng);
+  double f_opt = HUGE_VAL;
+
+  const char* reason = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(nlopt_rng_mutex());
+    nlopt::srand(static_cast<unsigned long>(seed));
+    try {
+      reason = reason_of(opt.optimize(x0, f_opt));
+    } catch (const nlopt::roundoff_limited&) {
+      reason = "nlopt:roundoff_limited";
+    } catch (const nlopt::forced_stop&) {
+      reason = run.own_reason != nullptr ? run.own_reason : "max_evaluations";
+    } catch (...) {
+      if (!run.error) {
+        result.stop_reason = "exception";
+        result.wall_seconds = seconds_since(run.start);
+        throw;
+      }
+    }
+  }
+  // A budget that ran out inside our guard, or a stop NLopt itself reported, wins over its code.
+  if (run.own_reason != nullptr && !run.error) reason = run.own_reason;
+  if (run.error) {
+    result.stop_reason = "exception";
+    result.iterations = result.log.empty() ? 0 : result.log.size() - 1;
+    result.wall_seconds = seconds_since(run.start);
+    std::rethrow_exception(run.error);
+  }
+  if (run.block_count > 0) run.emit_record();
+  result.iterations = result.log.empty() ? 0 : result.log.size() - 1;
+  result.stop_reason = reason;
+  if (result.best_value <= stop.target_value) result.stop_reason = "target";
+  result.wall_seconds = seconds_since(run.start);
+  return result;
+}
+
+}  // namespace armtune
