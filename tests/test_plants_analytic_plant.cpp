@@ -1,6 +1,9 @@
 // Tests of the plant-side loads (SPEC §1: friction, disturbance, impacts) and of the analytic
 // plant: closed-form solutions, energy conservation, convergence order, no allocation.
-#define EIGEN_RUNTIME_NO_MALLOC  // this TU only: lets set_is_malloc_allowed(false) trap Eigen allocations
+// This TU only: set_is_malloc_allowed(false) then traps Eigen allocations made in inline code here
+// (it acts through eigen_assert, so only in builds without NDEBUG). The library is compiled
+// without it, so the replaced global operator new below counts every allocation in any build.
+#define EIGEN_RUNTIME_NO_MALLOC
 
 #include <atomic>
 #include <cmath>
@@ -302,6 +305,10 @@ TEST(AnalyticPlant, InterfaceContract) {
   EXPECT_NEAR(p->time(), 3.1003, 1e-12);  // no accumulated drift of the clock
   EXPECT_THROW(p->reset(VectorXd::Zero(5), VectorXd::Zero(6)), std::invalid_argument);
   EXPECT_THROW(make_analytic_plant(m, PlantLoads{}, Integrator::rk4, 0.0), std::invalid_argument);
+  // a non-finite state propagates instead of throwing (the closed loop detects divergence)
+  p->reset(VectorXd::Constant(6, std::nan("")), VectorXd::Zero(6));
+  EXPECT_NO_THROW(p->advance(tau, 1e-4));
+  EXPECT_FALSE(p->q().allFinite());
 }
 
 TEST(AnalyticPlant, AdvanceDoesNotAllocate) {

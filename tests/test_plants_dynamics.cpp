@@ -1,7 +1,10 @@
 // Tests of the analytic rigid-body dynamics (SPEC §1) against invariants, finite differences of
 // an independent forward kinematics written here with 4×4 homogeneous DH transforms, and the
 // closed form of a one-link pendulum.
-#define EIGEN_RUNTIME_NO_MALLOC  // this TU only: lets set_is_malloc_allowed(false) trap Eigen allocations
+// This TU only: set_is_malloc_allowed(false) then traps Eigen allocations made in inline code here
+// (it acts through eigen_assert, so only in builds without NDEBUG). The library is compiled
+// without it, so the replaced global operator new below counts every allocation in any build.
+#define EIGEN_RUNTIME_NO_MALLOC
 
 #include <atomic>
 #include <cmath>

@@ -97,7 +97,7 @@ const toml::node* ConfigNode::require(const std::string& key, const char* what) 
 bool ConfigNode::has(const std::string& key) const { return table_ && table_->contains(key); }
 
 void ConfigNode::mark_used(const std::string& key) const {
-  if (has(key)) doc_->mark(key_path(key));
+  if (has(key)) doc_->mark_subtree(key_path(key));
 }
 
 std::vector<std::string> ConfigNode::keys() const {
@@ -371,14 +371,15 @@ std::string ConfigDoc::resolve(const std::string& relative) const {
 
 namespace {
 void find_unknown(const toml::table& t, const std::string& prefix, const std::set<std::string>& used,
-                  std::vector<std::string>& out) {
+                  const std::set<std::string>& subtrees, std::vector<std::string>& out) {
   for (auto&& [k, node] : t) {
     const std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (subtrees.count(path)) continue;
     if (node.is_table()) {
       if (!used.count(path))
         out.push_back(path);
       else
-        find_unknown(*node.as_table(), path, used, out);
+        find_unknown(*node.as_table(), path, used, subtrees, out);
     } else if (node.is_array_of_tables()) {
       if (!used.count(path)) {
         out.push_back(path);
@@ -386,7 +387,7 @@ void find_unknown(const toml::table& t, const std::string& prefix, const std::se
       }
       const toml::array& arr = *node.as_array();
       for (std::size_t i = 0; i < arr.size(); ++i)
-        find_unknown(*arr[i].as_table(), path + "[" + std::to_string(i) + "]", used, out);
+        find_unknown(*arr[i].as_table(), path + "[" + std::to_string(i) + "]", used, subtrees, out);
     } else if (!used.count(path)) {
       out.push_back(path);
     }
@@ -396,7 +397,7 @@ void find_unknown(const toml::table& t, const std::string& prefix, const std::se
 
 void ConfigDoc::check_unknown() const {
   std::vector<std::string> unknown;
-  find_unknown(*table_, "", used_, unknown);
+  find_unknown(*table_, "", used_, subtrees_, unknown);
   if (!unknown.empty()) {
     std::string origin = overridden(unknown.front()) ? " (set with --set)" : "";
     throw ConfigError(file_ + ": " + unknown.front() + origin + ": unknown key" +

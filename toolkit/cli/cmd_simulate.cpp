@@ -6,6 +6,7 @@
 #include "armtune/toolkit/experiment.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
 
@@ -20,12 +21,7 @@ struct SimulateOptions {
 };
 
 int run_simulate(const SimulateOptions& o) {
-  LoadOptions lo;
-  lo.overrides = o.x.sets;
-  lo.controller = o.x.controller;
-  lo.plant = o.x.plant;
-  lo.params_file = o.x.params;
-  const Experiment x = load_experiment(o.x.config, lo);
+  const Experiment x = load_config(o.x).x;
   ClosedLoop loop = x.make_loop();
   RunOptions ro;
   ro.record = true;

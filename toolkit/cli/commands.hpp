@@ -22,6 +22,10 @@ struct Registry {
 
 void register_dynamics(Registry& r);
 void register_simulate(Registry& r);
+void register_compare(Registry& r);
+void register_tune(Registry& r);
+void register_verify_bounds(Registry& r);
+void register_sweep_boundary(Registry& r);
 
 // Options every experiment command shares.
 struct ExperimentArgs {

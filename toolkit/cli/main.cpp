@@ -32,6 +32,10 @@ int main(int argc, char** argv) {
   Registry reg{&app, {}};
   register_dynamics(reg);
   register_simulate(reg);
+  register_compare(reg);
+  register_tune(reg);
+  register_verify_bounds(reg);
+  register_sweep_boundary(reg);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -59,7 +59,7 @@ std::string joint_figure(const std::vector<SchemeRun>& runs, int n, int kind, co
     const double x0 = c * w, y0 = 0.95 - (r + 1) * h;
     os << "set origin " << x0 << "," << y0 << "\nset size " << w << "," << h << "\n";
     os << "set xrange [0:" << horizon << "]\nset autoscale y\nset xlabel 't [s]'\nset ylabel '" << ylabel << " joint "
-       << (i + 1) << "'\nset key top left\n";
+       << (i + 1) << "'\nset key bottom left\n";
     os << "plot ";
     bool first = true;
     if (with_ref) {
@@ -103,7 +103,7 @@ std::vector<std::string> plot_runs(const std::string& out_dir, const std::vector
                                    double horizon, double zoom_time, const std::string& prefix) {
   fs::create_directories(out_dir);
   std::vector<std::string> files;
-  const double lo = std::max(0.0, zoom_time - 0.25), hi = std::min(horizon, zoom_time + 0.75);
+  const double lo = std::max(0.0, zoom_time - 0.1), hi = std::min(horizon, zoom_time + 0.4);
   struct Fig {
     const char* name;
     int kind;

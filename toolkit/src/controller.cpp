@@ -112,8 +112,15 @@ void set_parameter(ControllerSpec& spec, const std::string& name, int joint, dou
 }
 
 double get_parameter(const ControllerSpec& spec, const std::string& name, int joint) {
+  is_per_joint(spec.law, name);  // throws for a name the law does not have (its field may be empty)
   auto& s = const_cast<ControllerSpec&>(spec);
-  if (Eigen::VectorXd* v = vector_field(s, name)) return (*v)[joint < 0 ? 0 : joint];
+  if (Eigen::VectorXd* v = vector_field(s, name)) {
+    const int j = joint < 0 ? 0 : joint;
+    if (j >= v->size())
+      throw std::invalid_argument("parameter " + name + ": joint " + std::to_string(j + 1) + " out of range (" +
+                                  std::to_string(v->size()) + " values)");
+    return (*v)[j];
+  }
   if (double* d = scalar_field(s, name)) return *d;
   throw std::invalid_argument("parameter '" + name + "' unknown");
 }
@@ -196,6 +203,13 @@ class NominalModel {
   ArmData data_;
 };
 
+// The fractional settings with the surface's order: spec.mu is the parameter that is validated,
+// tuned and reported, so it is the one the filter uses (the copy in spec.fractional may be stale).
+FractionalSettings with_order(FractionalSettings f, double mu) {
+  f.mu = mu;
+  return f;
+}
+
 class ComputedTorque final : public Controller {
  public:
   ComputedTorque(const ControllerSpec& s, const ArmModel& m) : spec_(s), nominal_(m), a_(m.dof()) {}
@@ -267,7 +281,7 @@ class RbfIitsmc final : public Controller {
   RbfIitsmc(const ControllerSpec& s, const ArmModel& m, double period)
       : spec_(s),
         nominal_(m),
-        fractional_(make_fractional_integral(s.fractional, m.dof(), period)),
+        fractional_(make_fractional_integral(with_order(s.fractional, s.mu), m.dof(), period)),
         network_(s.rbf, m.dof(), period) {
     const int n = m.dof();
     for (Eigen::VectorXd* v : {&e_, &ed_, &u_, &du_, &s_, &a_}) v->setZero(n);

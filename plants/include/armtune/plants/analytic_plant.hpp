@@ -30,7 +30,8 @@ class AnalyticPlant final : public Plant {
              double t0 = 0.0) override;
   // tau N·m (n), held over `period` s, which must be > 0 and a whole multiple of the step
   // (within 1e-9 relative); otherwise std::invalid_argument and the state is unchanged.
-  // Does not allocate.
+  // Does not allocate. A non-finite state propagates (NaN), it is not an error; std::runtime_error
+  // only if M stops being positive definite (invalid mass parameters).
   void advance(const Eigen::Ref<const Eigen::VectorXd>& tau, double period) override;
   const Eigen::VectorXd& q() const override { return q_; }
   const Eigen::VectorXd& dq() const override { return dq_; }

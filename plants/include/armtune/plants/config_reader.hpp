@@ -57,7 +57,7 @@ class ConfigNode {
   ConfigNode child(const std::string& key) const;  // a required sub-table
   std::optional<ConfigNode> child_optional(const std::string& key) const;
   std::vector<ConfigNode> table_array(const std::string& key) const;  // [[key]] (may be empty)
-  // Marks a key (or a whole sub-table) as read without reading it.
+  // Marks a key (and, for a table, everything below it) as read without reading it.
   void mark_used(const std::string& key) const;
   std::vector<std::string> keys() const;
 
@@ -120,6 +120,8 @@ class ConfigDoc {
   void merge(const std::string& prefix, const ConfigDoc& other, const std::vector<std::string>& skip_keys = {});
 
   void mark(const std::string& key_path) { used_.insert(key_path); }
+  // Marks a key and everything below it as read.
+  void mark_subtree(const std::string& key_path) { subtrees_.insert(key_path); }
   bool overridden(const std::string& key_path) const { return overridden_.count(key_path) > 0; }
 
  private:
@@ -129,6 +131,7 @@ class ConfigDoc {
   std::unique_ptr<toml::table> table_;
   std::string file_;
   std::set<std::string> used_;
+  std::set<std::string> subtrees_;
   std::set<std::string> overridden_;
 };
 

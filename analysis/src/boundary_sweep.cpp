@@ -1,0 +1,175 @@
+#include "armtune/analysis/boundary_sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "armtune/toolkit/controller.hpp"
+
+namespace armtune {
+
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// The spec of point k: the chosen spec with the swept width scaled by m.
+ControllerSpec point_spec(const ControllerSpec& base, const std::string& param, const std::vector<double>& chosen,
+                          double m) {
+  ControllerSpec spec = base;
+  if (param == "delta") {
+    set_parameter(spec, "delta", -1, m * chosen.front());
+  } else {
+    for (std::size_t j = 0; j < chosen.size(); ++j) set_parameter(spec, "Phi", static_cast<int>(j), m * chosen[j]);
+  }
+  return spec;
+}
+
+double median_abs(std::vector<double> y) {
+  for (double& v : y) v = std::fabs(v);
+  std::sort(y.begin(), y.end());
+  const std::size_t n = y.size();
+  if (n == 0) return 0.0;
+  return n % 2 == 1 ? y[n / 2] : 0.5 * (y[n / 2 - 1] + y[n / 2]);
+}
+
+}  // namespace
+
+void validate(const BoundarySweepSettings& s) {
+  if (s.param != "delta" && s.param != "Phi")
+    throw std::invalid_argument("sweep param must be delta or Phi, got '" + s.param + "'");
+  if (!(std::isfinite(s.span) && s.span > 1.0))
+    throw std::invalid_argument("sweep span must be finite and > 1, got " + num(s.span));
+  if (s.points < 3) throw std::invalid_argument("sweep points must be >= 3, got " + std::to_string(s.points));
+  if (s.threads < 0) throw std::invalid_argument("sweep threads must be >= 0, got " + std::to_string(s.threads));
+}
+
+std::vector<double> sweep_multipliers(double span, int points) {
+  BoundarySweepSettings s;
+  s.span = span;
+  s.points = points;
+  validate(s);
+  std::vector<double> m(static_cast<std::size_t>(points));
+  const int mid2 = points - 1;  // exponent −1 + 2k/(points−1), computed as (2k − (points−1))/(points−1)
+  for (int k = 0; k < points; ++k) {
+    const int num2 = 2 * k - mid2;
+    m[static_cast<std::size_t>(k)] = num2 == 0 ? 1.0 : std::pow(span, static_cast<double>(num2) / mid2);
+  }
+  return m;
+}
+
+BoundarySweep run_boundary_sweep(const Experiment& x, const BoundarySweepSettings& s,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+  validate(s);
+  const ControllerSpec& base = x.selected();
+  const int n = x.nominal.dof();
+  // Throws for a law without this width (is_per_joint names the law's parameters).
+  if (s.param == "delta" && is_per_joint(base.law, "delta"))
+    throw std::invalid_argument("sweep: delta of " + base.law + " is unexpectedly per joint");
+  if (s.param == "Phi") is_per_joint(base.law, "Phi");
+
+  BoundarySweep out;
+  out.param = s.param;
+  out.law = base.law;
+  for (int j = 0; j < n; ++j) out.chosen.push_back(get_parameter(base, s.param, s.param == "delta" ? -1 : j));
+
+  const std::vector<double> m = sweep_multipliers(s.span, s.points);
+  std::vector<ControllerSpec> specs;
+  out.points.resize(m.size());
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    specs.push_back(point_spec(base, s.param, out.chosen, m[k]));
+    validate(specs.back(), n);  // a swept value the law rejects stops here, before any run
+    BoundarySweepPoint& p = out.points[k];
+    p.index = k;
+    p.multiplier = m[k];
+    for (int j = 0; j < n; ++j) p.value.push_back(m[k] * out.chosen[static_cast<std::size_t>(j)]);
+  }
+
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads =
+      std::min<std::size_t>(m.size(), s.threads > 0 ? static_cast<std::size_t>(s.threads) : hw);
+  out.threads_used = static_cast<int>(threads);
+
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex mutex;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    try {
+      ClosedLoop loop = x.make_loop();
+      RunOptions ro;
+      ro.record = true;
+      ro.decimation = std::max(1, x.decimation);
+      for (std::size_t k = next++; k < m.size(); k = next++) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const RunResult r = loop.run(specs[k], ro);
+        BoundarySweepPoint& p = out.points[k];
+        p.status = r.status;
+        p.reason = r.reason;
+        p.J = r.J;
+        p.metrics = r.metrics;
+        p.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::lock_guard<std::mutex> lock(mutex);
+        ++done;
+        if (progress) progress(done, m.size());
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!failure) failure = std::current_exception();
+      next = m.size();  // stop the other workers at their next point
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
+std::vector<SweepCurveFit> fit_boundary_sweep(const BoundarySweep& sweep, const SweepFitSettings& settings) {
+  curve_model_from_name(settings.fit.model);  // a bad name is a usage error, not a failed curve
+  if (settings.fit.loss != "none" && settings.fit.loss != "huber" && settings.fit.loss != "cauchy")
+    throw std::invalid_argument("fit loss must be none, huber or cauchy, got '" + settings.fit.loss + "'");
+  if (!(settings.relative_loss_scale >= 0.0 && std::isfinite(settings.relative_loss_scale)))
+    throw std::invalid_argument("relative_loss_scale must be finite and >= 0");
+  const std::size_t n = sweep.chosen.size();
+  std::vector<SweepCurveFit> fits;
+  for (std::size_t j = 0; j < n; ++j) {
+    for (const char* metric : {"mae_ss", "chatter_pp"}) {
+      SweepCurveFit c;
+      c.joint = static_cast<int>(j);
+      c.metric = metric;
+      for (const BoundarySweepPoint& p : sweep.points) {
+        if (p.status != "ok" || p.metrics.size() <= j) continue;
+        c.x.push_back(p.value[j]);
+        c.y.push_back(c.metric == "mae_ss" ? p.metrics[j].mae_ss : p.metrics[j].chatter_pp);
+      }
+      FitSettings fs = settings.fit;
+      if (fs.loss != "none" && settings.relative_loss_scale > 0.0) {
+        const double scale = settings.relative_loss_scale * median_abs(c.y);
+        if (scale > 0.0) fs.loss_scale = scale;
+      }
+      try {
+        c.fit = fit_curve(c.x, c.y, fs);
+        c.ok = true;
+      } catch (const std::exception& e) {
+        c.ok = false;
+        c.error = e.what();
+      }
+      fits.push_back(std::move(c));
+    }
+  }
+  return fits;
+}
+
+}  // namespace armtune

@@ -1,0 +1,30 @@
+// The [tuning] table of an experiment config: the optimiser, its settings, the stopping rule
+// and the parameter space (SPEC §6–7). Every value validated on load.
+#pragma once
+
+#include <string>
+
+#include "armtune/optimisers/optimizer.hpp"
+#include "armtune/plants/config_reader.hpp"
+#include "armtune/toolkit/parameter_space.hpp"
+
+namespace armtune {
+
+struct TuningConfig {
+  std::string law;           // the law whose parameters are tuned
+  std::string optimizer;     // a name of optimizer_names()
+  StopCriteria stop;
+  OptimizerSettings settings;
+  std::size_t threads = 0;   // 0 = every core
+  ParameterSpace space;
+};
+
+// Reads [tuning] (law, optimizer, budget, iterations, stall_iterations, target, wall_seconds,
+// threads, early_termination, [tuning.aspso], [tuning.pso], [tuning.nlopt], [[tuning.parameter]])
+// for `law` on n joints. Throws ConfigError naming file, key and allowed range.
+TuningConfig read_tuning(const ConfigNode& node, int n);
+
+// Applies the command-line choices over a loaded config (empty/0 = keep); validates again.
+void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t budget, long threads);
+
+}  // namespace armtune

@@ -1,0 +1,84 @@
+// armtune tune: tune the law's parameters with ASPSO, PSO or an NLopt global method (issue 4).
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+#include "armtune/optimisers/optimizer.hpp"
+#include "armtune/toolkit/run_record.hpp"
+#include "armtune/toolkit/tuning_cost.hpp"
+#include "commands.hpp"
+#include "load.hpp"
+#include "plots.hpp"
+#include "progress.hpp"
+#include "tune_outputs.hpp"
+
+namespace armtune::cli {
+
+namespace {
+
+struct TuneOptions {
+  ExperimentArgs x;
+  std::string optimizer;
+  long seed = -1;
+  std::size_t budget = 0;
+  long threads = 0;
+  std::string out = "out/tune";
+  bool plots = false;
+};
+
+int run_tune(const TuneOptions& o) {
+  Loaded l = load_config(o.x);
+  if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune tune needs a [tuning] table)");
+  TuningConfig& t = *l.tuning;
+  override_tuning(t, o.optimizer, o.budget, o.threads);
+  const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : l.x.seed;
+  const TuneResult res = tune(l.x, t, seed, /*progress=*/true);
+
+  const std::string params = best_params_toml(l.x, t, res, seed);
+  write_file_atomic(o.out + "/best_params.toml", params);
+  write_file_atomic(o.out + "/convergence.csv", convergence_csv(res.opt.log));
+  nlohmann::json rec = tune_record(l.x, t, res, seed);
+  rec["command"] = "tune";
+  write_file_atomic(o.out + "/record.json", rec.dump(2) + "\n");
+
+  std::printf("%s on the %s plant, seed %llu: best J = %.10g after %zu evaluations (%s), %.1f s wall\n",
+              t.optimizer.c_str(), l.x.plant.kind.c_str(), static_cast<unsigned long long>(seed), res.opt.best_value,
+              res.opt.evaluations, res.opt.stop_reason.c_str(), res.opt.wall_seconds);
+  const std::vector<std::string> labels = t.space.labels();
+  const std::vector<double> phys = t.space.to_physical(res.opt.best_x.data());
+  for (std::size_t k = 0; k < labels.size(); ++k) std::printf("  %-8s = %.6g\n", labels[k].c_str(), phys[k]);
+  std::printf("re-simulated: J = %.10g (%s), joint-1 steady-state MAE %.4e rad\n", res.best_run.J,
+              res.best_run.status.c_str(), res.best_run.metrics.empty() ? 0.0 : res.best_run.metrics[0].mae_ss);
+  std::printf("early termination: %.1f %% of control ticks simulated (%ld of %ld evaluations stopped early)\n",
+              100.0 * res.tick_fraction, res.truncated, res.evaluations);
+  std::printf("wrote %s/best_params.toml, %s/convergence.csv, %s/record.json\n", o.out.c_str(), o.out.c_str(),
+              o.out.c_str());
+  std::printf("re-run: armtune simulate --config %s --plant %s --params %s/best_params.toml\n", o.x.config.c_str(),
+              l.x.plant.kind.c_str(), o.out.c_str());
+  if (o.plots) std::printf("figure %s\n", plot_convergence(o.out, {{t.optimizer, o.out}}).c_str());
+  return 0;
+}
+
+}  // namespace
+
+void register_tune(Registry& r) {
+  auto o = std::make_shared<TuneOptions>();
+  CLI::App* sub = r.app->add_subcommand("tune", "Tune the controller's parameters ([tuning] of the config)");
+  sub->add_option("--config", o->x.config, "Experiment config with a [tuning] table")->required();
+  sub->add_option("--optimizer", o->optimizer,
+                  "aspso | pso | nlopt:GN_DIRECT_L | nlopt:GN_CRS2_LM | nlopt:GN_ISRES | nlopt:GN_ESCH | "
+                  "nlopt:GN_MLSL_LDS (default: tuning.optimizer)");
+  sub->add_option("--seed", o->seed, "Optimiser seed (default: the config's seed)");
+  sub->add_option("--budget", o->budget,
+                  "Evaluation budget (default: tuning.budget; given here it replaces the iteration cap)");
+  sub->add_option("--threads", o->threads, "Evaluation threads (default: tuning.threads; 0 = every core)");
+  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
+      ->check(CLI::IsMember({"analytic", "ode"}));
+  sub->add_option("--out", o->out, "Output directory")->capture_default_str();
+  sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");
+  add_set_option(sub, o->x.sets);
+  r.add(sub, [o] { return run_tune(*o); });
+}
+
+}  // namespace armtune::cli

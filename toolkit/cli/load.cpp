@@ -1,0 +1,23 @@
+#include "load.hpp"
+
+namespace armtune::cli {
+
+Loaded load_config(const ExperimentArgs& args) {
+  LoadOptions lo;
+  lo.overrides = args.sets;
+  lo.controller = args.controller;
+  lo.plant = args.plant;
+  lo.params_file = args.params;
+  lo.check_unknown = false;
+  Loaded l{load_experiment(args.config, lo), std::nullopt};
+  ConfigNode root = l.x.doc->root();
+  if (root.has("tuning")) {
+    l.tuning = read_tuning(root.child("tuning"), l.x.nominal.dof());
+    if (!l.x.controllers.count(l.tuning->law))
+      root.child("tuning").fail("law", "needs a [controllers." + l.tuning->law + "] table");
+  }
+  l.x.doc->check_unknown();
+  return l;
+}
+
+}  // namespace armtune::cli

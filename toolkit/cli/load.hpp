@@ -1,0 +1,22 @@
+// Loading a config for a command: the experiment (toolkit) plus the sections read by the
+// modules above it ([tuning] …), then the unknown-key check over the whole file — so every
+// command validates every value of the file it is given, not only the ones it uses.
+#pragma once
+
+#include <optional>
+
+#include "armtune/optimisers/tuning_config.hpp"
+#include "armtune/toolkit/experiment.hpp"
+#include "commands.hpp"
+
+namespace armtune::cli {
+
+struct Loaded {
+  Experiment x;
+  std::optional<TuningConfig> tuning;  // when the file has a [tuning] table
+};
+
+// `params_file`, `controller`: as LoadOptions (empty = the config's).
+Loaded load_config(const ExperimentArgs& args);
+
+}  // namespace armtune::cli

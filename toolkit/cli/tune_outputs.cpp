@@ -1,0 +1,161 @@
+#include "tune_outputs.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+#include "armtune/toolkit/run_record.hpp"
+#include "armtune/toolkit/tuning_cost.hpp"
+#include "progress.hpp"
+
+namespace armtune::cli {
+
+namespace {
+std::string fmt17(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  std::string s(buf);
+  // TOML floats need a '.' or an exponent
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+nlohmann::json settings_json(const TuningConfig& t) {
+  nlohmann::json j;
+  j["optimizer"] = t.optimizer;
+  j["stop"] = {{"max_evaluations", t.stop.max_evaluations},
+               {"max_iterations", t.stop.max_iterations == std::numeric_limits<std::size_t>::max()
+                                      ? nlohmann::json(nullptr)
+                                      : nlohmann::json(t.stop.max_iterations)},
+               {"stall_iterations", t.stop.stall_iterations},
+               {"max_wall_seconds", t.stop.max_wall_seconds}};
+  const AspsoSettings& a = t.settings.aspso;
+  j["aspso"] = {{"swarm_size", a.swarm_size}, {"theta_hi", a.theta_hi},   {"theta_lo", a.theta_lo},
+                {"c_max", a.c_max},           {"w_min", a.w_min},         {"w_max", a.w_max},
+                {"c1_min", a.c1_min},         {"c1_max", a.c1_max},       {"c2_min", a.c2_min},
+                {"c2_max", a.c2_max},         {"mutate_fraction", a.mutate_fraction},
+                {"de_F", a.de_F},             {"velocity_clamp", a.velocity_clamp},
+                {"bound_handling", a.bound_handling}, {"early_termination", a.early_termination}};
+  const PsoSettings& p = t.settings.pso;
+  j["pso"] = {{"swarm_size", p.swarm_size}, {"w_start", p.w_start}, {"w_end", p.w_end}, {"c1", p.c1},
+              {"c2", p.c2}, {"velocity_clamp", p.velocity_clamp}, {"bound_handling", p.bound_handling},
+              {"early_termination", p.early_termination}};
+  const NloptSettings& n = t.settings.nlopt;
+  j["nlopt"] = {{"record_every", n.record_every}, {"population", n.population}, {"local_maxeval", n.local_maxeval},
+                {"local_xtol_rel", n.local_xtol_rel}};
+  nlohmann::json space = nlohmann::json::array();
+  for (const ParameterDef& d : t.space.definitions())
+    space.push_back({{"name", d.label()}, {"tuned", d.tuned}, {"lower", d.lower}, {"upper", d.upper},
+                     {"scale", d.log_scale ? "log" : "linear"}, {"value", d.value}});
+  j["parameter_space"] = space;
+  return j;
+}
+}  // namespace
+
+TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, bool progress,
+                const std::string& progress_label) {
+  TuneResult res;
+  res.threads = t.threads > 0 ? t.threads : std::max(1u, std::thread::hardware_concurrency());
+  TuningCost cost(x, t.space, res.threads);
+  OptimizerSettings settings = t.settings;
+  settings.aspso.threads = res.threads;
+  settings.pso.threads = res.threads;
+  std::unique_ptr<Optimizer> opt = make_optimizer(t.optimizer, settings);
+  const std::string label = progress_label.empty() ? "tune " + t.optimizer : progress_label;
+  Progress p(label + " (" + std::to_string(t.space.dimension()) + "-D, budget " +
+             std::to_string(t.stop.max_evaluations) + ", " + std::to_string(res.threads) + " threads)");
+  IterationCallback cb;
+  if (progress) {
+    cb = [&](const IterationRecord& r) {
+      const double f = static_cast<double>(r.evaluations) / static_cast<double>(t.stop.max_evaluations);
+      const double el = p.elapsed();
+      std::fprintf(stderr, "%s: iter %zu, %zu/%zu evaluations, best J %.6g, mean %.4g, state %s, %.0f s elapsed, ~%.0f s left\n",
+                   label.c_str(), r.iteration, r.evaluations, t.stop.max_evaluations, r.best, r.mean, r.state.c_str(),
+                   el, f > 0 ? el * (1 - f) / f : 0.0);
+    };
+  }
+  res.opt = opt->minimize(cost, t.stop, seed, cb);
+  res.evaluations = cost.evaluations();
+  res.truncated = cost.truncated();
+  res.diverged = cost.diverged();
+  res.tick_fraction = cost.ticks_full() > 0 ? static_cast<double>(cost.ticks_simulated()) / cost.ticks_full() : 1.0;
+  res.best_run = cost.evaluate_detailed(res.opt.best_x.data());
+  if (progress) p.done("best J " + std::to_string(res.opt.best_value));
+  return res;
+}
+
+std::string best_params_toml(const Experiment& x, const TuningConfig& t, const TuneResult& r, std::uint64_t seed) {
+  std::ostringstream os;
+  const ControllerSpec base = x.controllers.at(t.law);
+  ControllerSpec spec = base;
+  t.space.apply(r.opt.best_x.data(), spec);
+  os << "# Parameters found by `armtune tune` (" << t.optimizer << ", seed " << seed << ").\n"
+     << "# Load with: armtune simulate --config " << x.config_path << " --plant " << x.plant.kind
+     << " --params <this file>\n";
+  os << "law = \"" << t.law << "\"\n";
+  for (const std::string& name : tunable_parameters(t.law)) {
+    os << name << " = ";
+    if (is_per_joint(t.law, name)) {
+      os << "[";
+      for (int i = 0; i < x.nominal.dof(); ++i) os << (i ? ", " : "") << fmt17(get_parameter(spec, name, i));
+      os << "]\n";
+    } else {
+      os << fmt17(get_parameter(spec, name, -1)) << "\n";
+    }
+  }
+  os << "\n[meta]\noptimizer = \"" << t.optimizer << "\"\nseed = " << seed << "\nbest_J = " << fmt17(r.opt.best_value)
+     << "\nevaluations = " << r.opt.evaluations << "\nconfig = \"" << x.config_path << "\"\nplant = \"" << x.plant.kind
+     << "\"\n";
+  return os.str();
+}
+
+std::string convergence_csv(const std::vector<IterationRecord>& log) {
+  std::string s = "iteration,evaluations,best,mean,diversity,state,w,c1,c2,mutated,wall_seconds\n";
+  char buf[320];
+  for (const IterationRecord& r : log) {
+    std::snprintf(buf, sizeof(buf), "%zu,%zu,%.12g,%.12g,%.6g,%s,%.6g,%.6g,%.6g,%zu,%.3f\n", r.iteration, r.evaluations,
+                  r.best, r.mean, r.diversity, r.state.c_str(), r.w, r.c1, r.c2, r.mutated, r.wall_seconds);
+    s += buf;
+  }
+  return s;
+}
+
+nlohmann::json tune_record(const Experiment& x, const TuningConfig& t, const TuneResult& r, std::uint64_t seed) {
+  nlohmann::json rec = record_head("tune", x);
+  rec["seed"] = seed;
+  rec["optimizer_settings"] = settings_json(t);
+  nlohmann::json best = nlohmann::json::object();
+  const std::vector<std::string> labels = t.space.labels();
+  const std::vector<double> phys = t.space.to_physical(r.opt.best_x.data());
+  for (std::size_t k = 0; k < labels.size(); ++k) best[labels[k]] = phys[k];
+  rec["best_theta"] = best;
+  rec["best_x_normalised"] = r.opt.best_x;
+  rec["best_J"] = r.opt.best_value;
+  rec["evaluations"] = r.opt.evaluations;
+  rec["iterations"] = r.opt.iterations;
+  rec["stop_reason"] = r.opt.stop_reason;
+  rec["wall_seconds"] = r.opt.wall_seconds;
+  rec["threads"] = r.threads;
+  rec["early_termination"] = {{"tick_fraction_simulated", r.tick_fraction},
+                              {"evaluations_stopped_early", r.truncated},
+                              {"evaluations_diverged", r.diverged}};
+  rec["best_run"] = result_json(r.best_run);
+  return rec;
+}
+
+std::string plot_convergence(const std::string& out_dir, const std::vector<SchemeRun>& runs) {
+  std::ostringstream os;
+  os << "set datafile separator ','\nset logscale y\nset grid\nset xlabel 'iteration'\nset ylabel 'best cost J'\n"
+     << "set title 'Convergence (best cost so far)'\nset key top right\nplot ";
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"};
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    os << (k ? ", " : "") << "'" << runs[k].dir << "/convergence.csv' every ::1 using 1:3 with linespoints lw 2 pt 7 ps 0.6 lc rgb '"
+       << colours[k % 7] << "' title '" << runs[k].label << "'";
+  os << "\n";
+  const std::string base = out_dir + "/convergence";
+  run_gnuplot(base + ".gp", os.str(), base + ".png");
+  return base + ".png";
+}
+
+}  // namespace armtune::cli

@@ -1,0 +1,40 @@
+// One tuning run and its outputs, shared by `tune`, `study` and `sweep-weights`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "armtune/optimisers/optimizer.hpp"
+#include "armtune/optimisers/tuning_config.hpp"
+#include "armtune/toolkit/closed_loop.hpp"
+#include "armtune/toolkit/experiment.hpp"
+#include "plots.hpp"
+
+namespace armtune::cli {
+
+struct TuneResult {
+  OptimizationResult opt;
+  RunResult best_run;         // the best θ re-simulated with signals and metrics
+  double tick_fraction = 1.0;  // simulated / full control ticks (early-termination saving)
+  long evaluations = 0, truncated = 0, diverged = 0;
+  std::size_t threads = 1;
+};
+
+// Runs t.optimizer on the experiment's cost from `seed`; progress lines on stderr when asked.
+TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, bool progress,
+                const std::string& progress_label = "");
+
+// best_params.toml: `law`, every parameter of the law (round-trip precision) and [meta].
+std::string best_params_toml(const Experiment& x, const TuningConfig& t, const TuneResult& r, std::uint64_t seed);
+// convergence.csv: iteration,evaluations,best,mean,diversity,state,w,c1,c2,mutated,wall_seconds
+std::string convergence_csv(const std::vector<IterationRecord>& log);
+// record.json of a tuning run: config, seed, optimizer settings, best θ by name, J, metrics …
+nlohmann::json tune_record(const Experiment& x, const TuningConfig& t, const TuneResult& r, std::uint64_t seed);
+
+// Convergence curves (best J per iteration, log scale) of the runs in `dirs` (convergence.csv
+// each), written to out_dir/convergence.png. Returns the file.
+std::string plot_convergence(const std::string& out_dir, const std::vector<SchemeRun>& runs);
+
+}  // namespace armtune::cli

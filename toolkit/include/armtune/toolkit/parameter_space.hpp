@@ -1,0 +1,58 @@
+// The tuned parameter space (SPEC §6): which controller parameters an optimiser moves, their
+// bounds and scales, and the fixed values of the rest. The one place where the normalised box
+// [0,1]^D of the optimisers maps to physical values:
+//   linear: p = lo + x (hi − lo);   log: p = lo · (hi/lo)^x.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "armtune/plants/config_reader.hpp"
+#include "armtune/toolkit/controller.hpp"
+
+namespace armtune {
+
+struct ParameterDef {
+  std::string name;   // a parameter of the law, e.g. "kp", "eta"
+  int joint = -1;     // 0-based joint of a per-joint gain; -1 = every joint (or a scalar)
+  double lower = 0.0, upper = 0.0;  // bounds (physical units)
+  bool log_scale = false;
+  bool tuned = true;   // false: held at `value`
+  double value = 0.0;  // the fixed value (tuned = false)
+  // e.g. "kp", "eta3" (1-based joint suffix).
+  std::string label() const;
+};
+
+class ParameterSpace {
+ public:
+  ParameterSpace() = default;
+  // Validates names against `law` (n joints) and bounds against the parameter's allowed range;
+  // throws std::invalid_argument naming the entry.
+  ParameterSpace(std::string law, int n, std::vector<ParameterDef> defs);
+
+  std::size_t dimension() const { return tuned_.size(); }
+  const std::string& law() const { return law_; }
+  const std::vector<ParameterDef>& definitions() const { return defs_; }
+  // The tuned entries, in the order of the normalised coordinates.
+  std::vector<const ParameterDef*> tuned() const;
+  std::vector<std::string> labels() const;  // of the tuned entries
+
+  // x: D normalised values in [0,1] (clamped) -> physical values (D).
+  std::vector<double> to_physical(const double* x) const;
+  // physical (D) -> normalised (D).
+  std::vector<double> to_normalised(const std::vector<double>& physical) const;
+  // Writes the fixed values and the tuned values at x into `spec` (of law()).
+  void apply(const double* x, ControllerSpec& spec) const;
+
+ private:
+  std::string law_;
+  int n_ = 0;
+  std::vector<ParameterDef> defs_;
+  std::vector<std::size_t> tuned_;  // indices into defs_
+};
+
+// Reads `[[parameter]]` entries (name, joint (0 = all, 1..n), lower, upper, scale = "linear" |
+// "log", tuned, value) of a [tuning] table. Throws ConfigError naming file and key.
+ParameterSpace read_parameter_space(const ConfigNode& node, const std::string& law, int n);
+
+}  // namespace armtune

@@ -1,0 +1,118 @@
+#include "armtune/toolkit/parameter_space.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace armtune {
+
+std::string ParameterDef::label() const { return joint < 0 ? name : name + std::to_string(joint + 1); }
+
+namespace {
+Range allowed_range(const std::string& name) {
+  if (name == "mu" || name == "alpha") return Range::open(0.0, 1.0);
+  if (name == "delta" || name == "Phi") return Range::positive();
+  return Range::non_negative();
+}
+}  // namespace
+
+ParameterSpace::ParameterSpace(std::string law, int n, std::vector<ParameterDef> defs)
+    : law_(std::move(law)), n_(n), defs_(std::move(defs)) {
+  const std::vector<std::string> names = tunable_parameters(law_);
+  for (std::size_t i = 0; i < defs_.size(); ++i) {
+    const ParameterDef& d = defs_[i];
+    const std::string where = "tuning.parameter[" + std::to_string(i) + "] (" + d.label() + ")";
+    if (std::find(names.begin(), names.end(), d.name) == names.end()) {
+      std::string allowed;
+      for (const auto& s : names) allowed += (allowed.empty() ? "" : ", ") + s;
+      throw std::invalid_argument(where + ": '" + d.name + "' is not a parameter of " + law_ + " (allowed: " + allowed + ")");
+    }
+    if (d.joint >= 0 && !is_per_joint(law_, d.name))
+      throw std::invalid_argument(where + ": " + d.name + " is a scalar: joint must be 0 (all)");
+    if (d.joint >= n_) throw std::invalid_argument(where + ": joint must be in 0.." + std::to_string(n_));
+    const Range r = allowed_range(d.name);
+    if (d.tuned) {
+      if (!(d.lower < d.upper)) throw std::invalid_argument(where + ": lower must be < upper");
+      if (!r.contains(d.lower) || !r.contains(d.upper))
+        throw std::invalid_argument(where + ": bounds must lie in the allowed range " + r.describe());
+      if (d.log_scale && !(d.lower > 0.0)) throw std::invalid_argument(where + ": a log scale needs lower > 0");
+      tuned_.push_back(i);
+    } else if (!r.contains(d.value)) {
+      throw std::invalid_argument(where + ": value must be " + r.describe());
+    }
+  }
+  if (tuned_.empty()) throw std::invalid_argument("tuning: no parameter is tuned");
+}
+
+std::vector<const ParameterDef*> ParameterSpace::tuned() const {
+  std::vector<const ParameterDef*> out;
+  for (std::size_t i : tuned_) out.push_back(&defs_[i]);
+  return out;
+}
+
+std::vector<std::string> ParameterSpace::labels() const {
+  std::vector<std::string> out;
+  for (std::size_t i : tuned_) out.push_back(defs_[i].label());
+  return out;
+}
+
+std::vector<double> ParameterSpace::to_physical(const double* x) const {
+  std::vector<double> p(tuned_.size());
+  for (std::size_t k = 0; k < tuned_.size(); ++k) {
+    const ParameterDef& d = defs_[tuned_[k]];
+    const double u = std::clamp(x[k], 0.0, 1.0);
+    p[k] = d.log_scale ? d.lower * std::pow(d.upper / d.lower, u) : d.lower + u * (d.upper - d.lower);
+    p[k] = std::clamp(p[k], d.lower, d.upper);  // rounding of pow at u = 1
+  }
+  return p;
+}
+
+std::vector<double> ParameterSpace::to_normalised(const std::vector<double>& physical) const {
+  if (physical.size() != tuned_.size()) throw std::invalid_argument("to_normalised: wrong size");
+  std::vector<double> x(tuned_.size());
+  for (std::size_t k = 0; k < tuned_.size(); ++k) {
+    const ParameterDef& d = defs_[tuned_[k]];
+    x[k] = d.log_scale ? std::log(physical[k] / d.lower) / std::log(d.upper / d.lower)
+                       : (physical[k] - d.lower) / (d.upper - d.lower);
+  }
+  return x;
+}
+
+void ParameterSpace::apply(const double* x, ControllerSpec& spec) const {
+  for (const ParameterDef& d : defs_)
+    if (!d.tuned) set_parameter(spec, d.name, d.joint, d.value);
+  const std::vector<double> p = to_physical(x);
+  for (std::size_t k = 0; k < tuned_.size(); ++k) {
+    const ParameterDef& d = defs_[tuned_[k]];
+    set_parameter(spec, d.name, d.joint, p[k]);
+  }
+}
+
+ParameterSpace read_parameter_space(const ConfigNode& node, const std::string& law, int n) {
+  std::vector<ParameterDef> defs;
+  const std::vector<ConfigNode> entries = node.table_array("parameter");
+  if (entries.empty()) node.fail("parameter", "missing: at least one [[tuning.parameter]] is required");
+  for (const ConfigNode& e : entries) {
+    ParameterDef d;
+    d.name = e.string("name");
+    d.joint = static_cast<int>(e.integer("joint", 0, n)) - 1;
+    d.tuned = e.boolean("tuned");
+    if (d.tuned) {
+      d.lower = e.number("lower", Range::any());
+      d.upper = e.number("upper", Range::any());
+      d.log_scale = e.string("scale", {"linear", "log"}) == "log";
+      e.mark_used("value");
+    } else {
+      d.value = e.number("value", Range::any());
+      for (const char* k : {"lower", "upper", "scale"}) e.mark_used(k);
+    }
+    defs.push_back(d);
+  }
+  try {
+    return ParameterSpace(law, n, std::move(defs));
+  } catch (const std::invalid_argument& ex) {
+    throw ConfigError(node.file() + ": " + ex.what());
+  }
+}
+
+}  // namespace armtune
