@@ -21,3 +21,8 @@ foreach(src ${test_srcs})
     ARMTUNE_CLI="${CMAKE_BINARY_DIR}/bin/armtune")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The installed package works from another CMake project (examples/consumer).
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "armtune/toolkit/closed_loop.hpp"
@@ -171,7 +173,7 @@ TEST(ClosedLoopBound, LooseBoundIsBitIdenticalAndTightBoundTruncates) {
 
 TEST(ClosedLoopCost, StreamingCostEqualsTheCostOfTheRecordedMetrics) {
   // An impact inside the horizon, so the recovery and settling logic takes part.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "armtune_ctl_closed_loop";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("armtune_ctl_closed_loop_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string cfg = (dir / "impact.toml").string();
   {

@@ -265,7 +265,19 @@ void merge_into(toml::table& base, const toml::table& top) {
   }
 }
 
-toml::table parse_with_base(const std::string& path, int depth) {
+// Records, for every leaf of `t`, the file it comes from.
+void record_origin(const toml::table& t, const std::string& prefix, const std::string& file,
+                   std::map<std::string, std::string>& origin) {
+  for (auto&& [k, node] : t) {
+    const std::string p = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (node.is_table())
+      record_origin(*node.as_table(), p, file, origin);
+    else
+      origin[p] = file;
+  }
+}
+
+toml::table parse_with_base(const std::string& path, int depth, std::map<std::string, std::string>& origin) {
   if (depth > 8) throw ConfigError(path + ": base: more than 8 nested base files (a cycle?)");
   if (!std::filesystem::exists(path)) throw ConfigError(path + ": no such file");
   toml::table t;
@@ -276,12 +288,16 @@ toml::table parse_with_base(const std::string& path, int depth) {
                       std::string(e.description()));
   }
   const toml::node* base = t.get("base");
-  if (!base) return t;
+  if (!base) {
+    record_origin(t, "", path, origin);
+    return t;
+  }
   if (!base->is_string()) throw ConfigError(path + ": base: must be the path of a config file (a string)");
   std::filesystem::path bp(base->value_or(std::string()));
   if (bp.is_relative()) bp = std::filesystem::path(path).parent_path() / bp;
-  toml::table merged = parse_with_base(bp.lexically_normal().string(), depth + 1);
+  toml::table merged = parse_with_base(bp.lexically_normal().string(), depth + 1, origin);
   t.erase("base");
+  record_origin(t, "", path, origin);
   merge_into(merged, t);
   return merged;
 }
@@ -290,7 +306,7 @@ toml::table parse_with_base(const std::string& path, int depth) {
 std::shared_ptr<ConfigDoc> ConfigDoc::load(const std::string& path, const std::vector<std::string>& overrides) {
   std::shared_ptr<ConfigDoc> doc(new ConfigDoc());
   doc->file_ = path;
-  doc->table_ = std::make_unique<toml::table>(parse_with_base(path, 0));
+  doc->table_ = std::make_unique<toml::table>(parse_with_base(path, 0, doc->origin_));
   for (const auto& o : overrides) doc->apply_override(o);
   return doc;
 }
@@ -361,6 +377,20 @@ ConfigNode ConfigDoc::root() { return ConfigNode(this, table_.get(), ""); }
 std::string ConfigDoc::directory() const {
   auto p = std::filesystem::path(file_).parent_path();
   return p.empty() ? std::string(".") : p.string();
+}
+
+std::string ConfigDoc::resolve_key(const std::string& key_path) const {
+  const toml::node* n = table_->at_path(key_path).node();
+  if (!n || !n->is_string()) throw ConfigError(file_ + ": " + key_path + ": must be a path (a string)");
+  const std::string value = n->value_or(std::string());
+  std::filesystem::path p(value);
+  if (p.is_absolute()) return p.string();
+  const auto it = origin_.find(key_path);
+  // a value set with --set is relative to the working directory
+  if (overridden(key_path)) return p.lexically_normal().string();
+  const std::string from = it != origin_.end() ? it->second : file_;
+  auto dir = std::filesystem::path(from).parent_path();
+  return (dir / p).lexically_normal().string();
 }
 
 std::string ConfigDoc::resolve(const std::string& relative) const {

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -45,6 +46,27 @@ std::string panel_grid(int n, int& rows, int& cols) {
   return os.str();
 }
 
+// max |column| over rows with t >= t_from across the runs' timeseries.csv (0 if none).
+double max_abs_after(const std::vector<SchemeRun>& runs, int col, double t_from) {
+  double m = 0.0;
+  for (const SchemeRun& r : runs) {
+    std::ifstream in(r.dir + "/timeseries.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      const char* p = line.c_str();
+      char* end = nullptr;
+      const double t = std::strtod(p, &end);
+      if (t < t_from) continue;
+      for (int c = 2; c <= col && end && *end == ','; ++c) {
+        const double v = std::strtod(end + 1, &end);
+        if (c == col) m = std::max(m, std::abs(v));
+      }
+    }
+  }
+  return m;
+}
+
 // One multiplot figure with a panel per joint of signal `kind` for every run; when `zoom` > 0
 // an inset per panel shows [zoom_lo, zoom_hi]. `with_ref`: also draw q_ref (tracking).
 std::string joint_figure(const std::vector<SchemeRun>& runs, int n, int kind, const std::string& ylabel,
@@ -58,7 +80,14 @@ std::string joint_figure(const std::vector<SchemeRun>& runs, int n, int kind, co
     const int r = i / cols, c = i % cols;
     const double x0 = c * w, y0 = 0.95 - (r + 1) * h;
     os << "set origin " << x0 << "," << y0 << "\nset size " << w << "," << h << "\n";
-    os << "set xrange [0:" << horizon << "]\nset autoscale y\nset xlabel 't [s]'\nset ylabel '" << ylabel << " joint "
+    os << "set xrange [0:" << horizon << "]\nset autoscale y\n";
+    if (!with_ref) {
+      // errors and torques: the start-up transient would flatten the rest, so the main panel's
+      // y range covers t >= 1 s (the inset and the data keep everything)
+      const double m = max_abs_after(runs, column(kind, i, n), std::min(1.0, 0.1 * horizon));
+      if (m > 0) os << "set yrange [" << -1.3 * m << ":" << 1.3 * m << "]\n";
+    }
+    os << "set tics font ',8'\nset xlabel 't [s]'\nset ylabel '" << ylabel << " joint "
        << (i + 1) << "'\nset key bottom left\n";
     os << "plot ";
     bool first = true;
@@ -77,6 +106,7 @@ std::string joint_figure(const std::vector<SchemeRun>& runs, int n, int kind, co
       // the inset: the upper right of the panel, no key, its own y range
       os << "set origin " << x0 + 0.58 * w << "," << y0 + 0.52 * h << "\nset size " << 0.38 * w << "," << 0.36 * h
          << "\nset xrange [" << zoom_lo << ":" << zoom_hi << "]\nset autoscale y\nunset xlabel\nunset ylabel\n"
+         << "set tics font ',7'\nset format y '%.1e'\n"
          << "unset key\nset object 1 rectangle from graph 0,0 to graph 1,1 behind fc rgb 'white' fs solid 1.0\n";
       os << "plot ";
       first = true;
@@ -90,7 +120,7 @@ std::string joint_figure(const std::vector<SchemeRun>& runs, int n, int kind, co
            << column(kind, i, n) << " with lines lw 1.2 lc rgb '" << kColours[k % 6] << "' notitle";
         first = false;
       }
-      os << "\nunset object 1\n";
+      os << "\nunset object 1\nset format y '% h'\n";
     }
   }
   os << "unset multiplot\n";

@@ -42,7 +42,16 @@ void apply_params_file(ConfigDoc& doc, const std::string& params_file, const std
 Experiment load_experiment(const std::string& path, const LoadOptions& options) {
   Experiment x;
   x.config_path = path;
-  x.doc = ConfigDoc::load(path, options.overrides);
+  // --controller and --plant become overrides of the document, so the recorded config is the
+  // one that ran.
+  std::vector<std::string> overrides = options.overrides;
+  if (!options.plant.empty()) {
+    if (options.plant != "analytic" && options.plant != "ode")
+      throw ConfigError("--plant " + options.plant + ": must be analytic or ode");
+    overrides.push_back("plant.kind=\"" + options.plant + "\"");
+  }
+  if (!options.controller.empty()) overrides.push_back("controller=\"" + options.controller + "\"");
+  x.doc = ConfigDoc::load(path, overrides);
   ConfigNode root = x.doc->root();
   x.controller = options.controller.empty() ? root.string("controller", controller_laws()) : options.controller;
   root.mark_used("controller");
@@ -54,18 +63,14 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
     throw ConfigError("--controller " + x.controller + ": must be one of " + allowed);
   }
   x.seed = static_cast<std::uint64_t>(root.integer("seed", 0, std::numeric_limits<long>::max()));
-  x.arm_path = x.doc->resolve(root.string("arm"));
+  root.string("arm");
+  x.arm_path = x.doc->resolve_key("arm");
   x.nominal = load_arm(x.arm_path);
   const int n = x.nominal.dof();
   if (!options.params_file.empty()) apply_params_file(*x.doc, options.params_file, x.controller, n);
 
   const ConfigNode p = root.child("plant");
   x.plant.kind = p.string("kind", {"analytic", "ode"});
-  if (!options.plant.empty()) {
-    if (options.plant != "analytic" && options.plant != "ode")
-      throw ConfigError("--plant " + options.plant + ": must be analytic or ode");
-    x.plant.kind = options.plant;
-  }
   x.plant.integrator = p.string("integrator", {"ode3", "rk4"}) == "rk4" ? Integrator::rk4 : Integrator::ode3;
   x.plant.step = p.number("step", Range::open(0.0, 0.1));
 

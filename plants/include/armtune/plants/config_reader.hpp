@@ -4,6 +4,7 @@
 // Every key that is not read by the loader is reported as unknown (check_unknown()).
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -108,6 +109,9 @@ class ConfigDoc {
   // Directory of the file, for resolving relative paths named inside it.
   std::string directory() const;
   std::string resolve(const std::string& relative) const;
+  // The string value at dotted `key_path` as a path, resolved against the directory of the
+  // file that set it (a base file's relative paths stay relative to the base file).
+  std::string resolve_key(const std::string& key_path) const;
   // Throws ConfigError naming the first key that no loader read.
   void check_unknown() const;
   // The document as TOML text (after overrides), for run records.
@@ -133,6 +137,7 @@ class ConfigDoc {
   std::set<std::string> used_;
   std::set<std::string> subtrees_;
   std::set<std::string> overridden_;
+  std::map<std::string, std::string> origin_;  // dotted key -> file that set it
 };
 
 // Parses "0.1,-0.5,0.3" into a vector; throws ConfigError naming `what` on a bad number.
