@@ -95,8 +95,7 @@ BoundarySweep run_boundary_sweep(const Experiment& x, const BoundarySweepSetting
   }
 
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t threads =
-      std::min<std::size_t>(m.size(), s.threads > 0 ? static_cast<std::size_t>(s.threads) : hw);
+  const std::size_t threads = std::min<std::size_t>(m.size(), s.threads > 0 ? static_cast<std::size_t>(s.threads) : hw);
   out.threads_used = static_cast<int>(threads);
 
   std::atomic<std::size_t> next{0};
@@ -136,12 +135,16 @@ BoundarySweep run_boundary_sweep(const Experiment& x, const BoundarySweepSetting
   return out;
 }
 
-std::vector<SweepCurveFit> fit_boundary_sweep(const BoundarySweep& sweep, const SweepFitSettings& settings) {
+void validate(const SweepFitSettings& settings) {
   curve_model_from_name(settings.fit.model);  // a bad name is a usage error, not a failed curve
   if (settings.fit.loss != "none" && settings.fit.loss != "huber" && settings.fit.loss != "cauchy")
     throw std::invalid_argument("fit loss must be none, huber or cauchy, got '" + settings.fit.loss + "'");
   if (!(settings.relative_loss_scale >= 0.0 && std::isfinite(settings.relative_loss_scale)))
     throw std::invalid_argument("relative_loss_scale must be finite and >= 0");
+}
+
+std::vector<SweepCurveFit> fit_boundary_sweep(const BoundarySweep& sweep, const SweepFitSettings& settings) {
+  validate(settings);
   const std::size_t n = sweep.chosen.size();
   std::vector<SweepCurveFit> fits;
   for (std::size_t j = 0; j < n; ++j) {

@@ -16,11 +16,10 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "armtune/analysis/boundary_sweep.hpp"
 #include "armtune/toolkit/run_record.hpp"
@@ -126,7 +125,8 @@ std::string points_table(const BoundarySweep& sw) {
 
 std::string fits_table(const std::vector<SweepCurveFit>& fits, const std::string& model) {
   std::ostringstream os;
-  os << "| joint | metric | " << model << " fit: parameter ± standard error | R² | converged |\n|---|---|---|---|---|\n";
+  os << "| joint | metric | " << model
+     << " fit: parameter ± standard error | R² | converged |\n|---|---|---|---|---|\n";
   for (const auto& c : fits) {
     os << "| " << c.joint + 1 << " | " << c.metric << " | " << params_text(c) << " | "
        << (c.ok ? (std::isfinite(c.fit.r_squared) ? g4(c.fit.r_squared) : std::string("n/a (flat)")) : "–") << " | "
@@ -137,8 +137,9 @@ std::string fits_table(const std::vector<SweepCurveFit>& fits, const std::string
 }
 
 std::string sweep_csv(const BoundarySweep& sw) {
-  std::string s = "index,multiplier,joint,value,status,mae_ss,chatter_pp,recovery_time,max_abs_e_ss,torque_tv,J,"
-                  "wall_seconds\n";
+  std::string s =
+      "index,multiplier,joint,value,status,mae_ss,chatter_pp,recovery_time,max_abs_e_ss,torque_tv,J,"
+      "wall_seconds\n";
   char buf[320];
   for (const auto& p : sw.points)
     for (std::size_t j = 0; j < p.value.size(); ++j) {
@@ -192,11 +193,30 @@ std::string joint_data(const BoundarySweep& sw, const std::vector<SweepCurveFit>
   return os.str();
 }
 
+// Tick format with enough significant digits to tell the measured values apart (chattering can
+// vary by 0.1 % across a sweep).
+std::string tick_format(const BoundarySweep& sw, int j, bool chatter) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, big = 0.0;
+  for (const auto& p : sw.points)
+    if (p.status == "ok" && static_cast<int>(p.metrics.size()) > j) {
+      const double v = chatter ? p.metrics[j].chatter_pp : p.metrics[j].mae_ss;
+      lo = std::min(lo, v), hi = std::max(hi, v), big = std::max(big, std::fabs(v));
+    }
+  int sig = 2;
+  if (hi > lo) sig = static_cast<int>(std::ceil(std::log10(big / (hi - lo)))) + 2;
+  sig = std::max(2, std::min(6, sig));
+  return "%." + std::to_string(sig - 1) + "e";
+}
+
 // One panel: MAE on the left axis, chattering on the right (y2), log x, the chosen value marked.
+// `big`: the single-joint figure (key below the plot); otherwise a grid panel without a key.
 std::string joint_panel(const BoundarySweep& sw, const std::vector<SweepCurveFit>& fits, int j, bool big,
                         const std::string& title) {
   std::ostringstream os;
-  const std::string sym = sw.param == "delta" ? "{/Symbol d}" : "{/Symbol F}_" + std::to_string(j + 1);
+  const std::size_t ju = static_cast<std::size_t>(j);
+  const std::string sym = sw.param == "delta" ? "{/Symbol d}"
+                                              : "{/Symbol F}_" + std::to_string(j + 1) + " = m {/Symbol F}_{0," +
+                                                    std::to_string(j + 1) + "}";
   const SweepCurveFit* fm = find_fit(fits, j, "mae_ss");
   const SweepCurveFit* fc = find_fit(fits, j, "chatter_pp");
   auto label = [&](const SweepCurveFit* c, const char* what) {
@@ -205,22 +225,30 @@ std::string joint_panel(const BoundarySweep& sw, const std::vector<SweepCurveFit
     if (!c || !c->ok) s += " failed";
     return s;
   };
-  os << "set logscale x\nset format x '10^{%L}'\nset grid xtics ytics lc rgb '#dddddd'\n"
+  const double xlo = sw.points.front().value[ju] / 1.3, xhi = sw.points.back().value[ju] * 1.3;
+  const double chosen = sw.chosen[ju];
+  os << "set logscale x\nset xrange [" << xlo << ":" << xhi << "]\nset format x '10^{%L}'\n"
+     << "set grid xtics mxtics ytics lc rgb '#e4e4e4'\n"
      << "set ytics nomirror tc rgb '#1f4e9c'\nset y2tics nomirror tc rgb '#b2182b'\nset autoscale y\nset autoscale y2\n"
      << "set xlabel '" << sym << "'\nset ylabel 'steady-state MAE [rad]' tc rgb '#1f4e9c'\n"
-     << "set y2label 'chattering amplitude [N m]' tc rgb '#b2182b'\nset format y '%.1e'\nset format y2 '%.2g'\n"
-     << "set key " << (big ? "top center" : "top center font ',7'") << " box opaque samplen 2\n"
-     << "set title '" << title << "'\n"
-     << "set arrow 1 from " << sw.chosen[static_cast<std::size_t>(j)] << ", graph 0 to "
-     << sw.chosen[static_cast<std::size_t>(j)] << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#444444' front\n"
-     << "set label 1 'chosen' at " << sw.chosen[static_cast<std::size_t>(j)] << ", graph 0.04 offset 0.5,0 font ',"
-     << (big ? 10 : 7) << "' tc rgb '#444444'\n"
+     << "set y2label 'chattering amplitude [N m]' tc rgb '#b2182b'\n"
+     << "set format y '" << tick_format(sw, j, false) << "'\nset format y2 '" << tick_format(sw, j, true) << "'\n";
+  if (big)
+    os << "set key below horizontal maxrows 2 samplen 3 width 2\n";
+  else
+    os << "unset key\n";
+  os << "set title '" << title << "'\n"
+     << "set arrow 1 from " << chosen << ", graph 0 to " << chosen
+     << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#444444' front\n"
+     << "set label 1 'chosen' at " << chosen << ", graph 0.96 offset 0.6,0 font '," << (big ? 10 : 7)
+     << "' tc rgb '#444444' front\n"
      << "plot $mae_ss" << j << " using 1:3:4 with filledcurves lc rgb '#1f4e9c' fs transparent solid 0.18 noborder "
      << "title 'MAE 95 % band', \\\n"
      << "     $mae_ss" << j << " using 1:2 with lines lw 2 lc rgb '#1f4e9c' title '" << label(fm, "MAE") << "', \\\n"
      << "     $pts" << j << " using 1:2 with points pt 7 ps " << (big ? 1.6 : 1.0)
      << " lc rgb '#1f4e9c' title 'MAE measured', \\\n"
-     << "     $chatter_pp" << j << " using 1:3:4 axes x1y2 with filledcurves lc rgb '#b2182b' fs transparent solid 0.15 "
+     << "     $chatter_pp" << j
+     << " using 1:3:4 axes x1y2 with filledcurves lc rgb '#b2182b' fs transparent solid 0.15 "
      << "noborder title 'chattering 95 % band', \\\n"
      << "     $chatter_pp" << j << " using 1:2 axes x1y2 with lines lw 2 dt 4 lc rgb '#b2182b' title '"
      << label(fc, "chattering") << "', \\\n"
@@ -229,15 +257,27 @@ std::string joint_panel(const BoundarySweep& sw, const std::vector<SweepCurveFit
   return os.str();
 }
 
+// Panel title of the grid: the joint and its fitted exponents.
+std::string grid_title(const std::vector<SweepCurveFit>& fits, int j) {
+  std::string t = "joint " + std::to_string(j + 1);
+  for (const char* metric : {"mae_ss", "chatter_pp"}) {
+    const SweepCurveFit* c = find_fit(fits, j, metric);
+    t += std::string(metric[0] == 'm' ? ":  c_{MAE} = " : ",  c_{chat} = ");
+    t += c && c->ok && c->fit.names.back() == "c" ? g4(c->fit.parameters.back()) : std::string("–");
+  }
+  return t;
+}
+
 std::vector<std::string> plot_sweep(const std::string& out, const BoundarySweep& sw,
                                     const std::vector<SweepCurveFit>& fits, const std::string& model) {
   const int n = static_cast<int>(sw.chosen.size());
-  const std::string what = sw.param == "delta" ? "surface boundary layer {/Symbol d}"
-                                               : "reaching-law boundary layer {/Symbol F} (common multiplier)";
+  const std::string what =
+      sw.param == "delta" ? "surface boundary layer {/Symbol d}" : "reaching-law boundary layer {/Symbol F}";
   std::vector<std::string> files;
   {
     std::ostringstream os;
-    os << "set terminal pngcairo enhanced font 'Sans,11' size 1100,750\n" << joint_data(sw, fits, 0)
+    os << "set terminal pngcairo enhanced font 'Sans,11' size 1100,750\n"
+       << joint_data(sw, fits, 0)
        << joint_panel(sw, fits, 0, true,
                       "Joint 1: steady-state MAE and chattering vs the " + what + " (" + model + " fits, 95 % bands)");
     const std::string base = out + "/sweep_" + sw.param;
@@ -249,9 +289,10 @@ std::vector<std::string> plot_sweep(const std::string& out, const BoundarySweep&
     os << "set terminal pngcairo enhanced font 'Sans,9' size 1500,900\n";
     for (int j = 0; j < n; ++j) os << joint_data(sw, fits, j);
     const int cols = n > 3 ? 3 : n, rows = (n + cols - 1) / cols;
-    os << "set multiplot layout " << rows << "," << cols << " title 'Steady-state MAE (blue, left) and chattering "
-       << "(red, right) vs the " << what << ", every joint'\n";
-    for (int j = 0; j < n; ++j) os << joint_panel(sw, fits, j, false, "joint " + std::to_string(j + 1));
+    os << "set multiplot layout " << rows << "," << cols << " title 'Steady-state MAE (blue circles, left axis) and "
+       << "chattering (red squares, right axis) vs the " << what << ": lines " << model
+       << " fits, shaded 95 % bands, dashed the chosen value'\n";
+    for (int j = 0; j < n; ++j) os << joint_panel(sw, fits, j, false, grid_title(fits, j));
     os << "unset multiplot\n";
     const std::string base = out + "/sweep_" + sw.param + "_joints";
     run_gnuplot(base + ".gp", os.str(), base + ".png");
@@ -264,7 +305,7 @@ std::vector<std::string> plot_sweep(const std::string& out, const BoundarySweep&
 
 int run_sweep_boundary(SweepOptions o) {
   validate(o.sweep);  // bad settings before anything is loaded or run
-  curve_model_from_name(o.fit.fit.model);
+  validate(o.fit);
   const Loaded l = load_config(o.x);
   const Experiment& x = l.x;
   if (o.out.empty()) o.out = "out/sweep-" + o.sweep.param;
@@ -292,23 +333,30 @@ int run_sweep_boundary(SweepOptions o) {
 
   nlohmann::json rec = record_head("sweep-boundary", x);
   rec["params_file"] = o.x.params;
-  rec["settings"] = {{"param", o.sweep.param},   {"span", o.sweep.span},
-                     {"points", o.sweep.points}, {"threads", sw.threads_used},
-                     {"fit_model", o.fit.fit.model}, {"loss", o.fit.fit.loss},
+  rec["settings"] = {{"param", o.sweep.param},
+                     {"span", o.sweep.span},
+                     {"points", o.sweep.points},
+                     {"threads", sw.threads_used},
+                     {"fit_model", o.fit.fit.model},
+                     {"loss", o.fit.fit.loss},
                      {"relative_loss_scale", o.fit.relative_loss_scale}};
   rec["chosen"] = sw.chosen;
   rec["points"] = nlohmann::json::array();
   for (const auto& p : sw.points)
-    rec["points"].push_back({{"index", p.index}, {"multiplier", p.multiplier}, {"value", p.value},
-                             {"status", p.status}, {"reason", p.reason}, {"J", jnum(p.J)},
+    rec["points"].push_back({{"index", p.index},
+                             {"multiplier", p.multiplier},
+                             {"value", p.value},
+                             {"status", p.status},
+                             {"reason", p.reason},
+                             {"J", jnum(p.J)},
                              {"wall_seconds", p.wall_seconds}});
   rec["wall_seconds"] = wall;
 
   const std::string title = sw.param == "delta" ? "surface boundary layer δ" : "reaching-law boundary layer Φ";
   const std::string md = "## Sweep of the " + title + " (" + sw.law + ", " + x.plant.kind + " plant, " +
-                         g4(x.scenario.horizon) + " s)\n\n" + points_table(sw) + "\n## Fits of " +
-                         o.fit.fit.model + " models (x = " + (sw.param == "delta" ? "δ" : "multiplier·Φ_j") +
-                         ")\n\n" + fits_table(fits, o.fit.fit.model);
+                         g4(x.scenario.horizon) + " s)\n\n" + points_table(sw) + "\n## Fits of " + o.fit.fit.model +
+                         " models (x = " + (sw.param == "delta" ? "δ" : "multiplier·Φ_j") + ")\n\n" +
+                         fits_table(fits, o.fit.fit.model);
   write_file_atomic(o.out + "/sweep.csv", sweep_csv(sw));
   write_file_atomic(o.out + "/fit.json", fj.dump(2) + "\n");
   write_file_atomic(o.out + "/fit.md", md);
@@ -333,7 +381,8 @@ void register_sweep_boundary(Registry& r) {
       ->required()
       ->check(CLI::IsMember({"delta", "Phi"}));
   sub->add_option("--span", o->sweep.span, "Values from chosen/span to chosen*span")->capture_default_str();
-  sub->add_option("--points", o->sweep.points, "Log-spaced values (odd: the chosen value is one)")->capture_default_str();
+  sub->add_option("--points", o->sweep.points, "Log-spaced values (odd: the chosen value is one)")
+      ->capture_default_str();
   sub->add_option("--threads", o->sweep.threads, "Points simulated in parallel (0: all cores)")->capture_default_str();
   sub->add_option("--fit", o->fit.fit.model, "Curve model: power (y = a + b x^c) | loglinear | powerlaw")
       ->capture_default_str();

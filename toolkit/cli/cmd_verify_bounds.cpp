@@ -17,12 +17,11 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "armtune/analysis/bounds.hpp"
 #include "armtune/plants/config_reader.hpp"
@@ -162,7 +161,8 @@ std::vector<double> parse_list(const std::string& text, const std::string& what)
 
 int run_table(const VerifyOptions& o) {
   if (o.alpha_opt->count() > 0 || o.delta_opt->count() > 0)
-    throw std::invalid_argument("--table sweeps --alphas/--deltas (or the config's [bounds]); --alpha/--delta are for one check");
+    throw std::invalid_argument(
+        "--table sweeps --alphas/--deltas (or the config's [bounds]); --alpha/--delta are for one check");
   std::vector<double> alphas, deltas;
   if (!o.config.empty()) {
     auto doc = ConfigDoc::load(o.config);
@@ -174,8 +174,9 @@ int run_table(const VerifyOptions& o) {
   if (!o.alphas.empty()) alphas = parse_list(o.alphas, "--alphas");
   if (!o.deltas.empty()) deltas = parse_list(o.deltas, "--deltas");
   if (alphas.empty() || deltas.empty())
-    throw std::invalid_argument("--table needs --alphas and --deltas, or --config with a [bounds] table "
-                                "(e.g. configs/bounds.toml)");
+    throw std::invalid_argument(
+        "--table needs --alphas and --deltas, or --config with a [bounds] table "
+        "(e.g. configs/bounds.toml)");
   const std::vector<BoundTableRow> rows = bound_table(alphas, deltas);  // validates every value
   bool all = true;
   for (const auto& r : rows) all = all && r.theorem_holds;
@@ -202,10 +203,9 @@ int run_table(const VerifyOptions& o) {
     std::cout << j.dump(2) << "\n";
     return code;
   }
-  std::printf("Theorem 1 over %zu alpha x %zu delta (1 - observed/bound must lie in [0, 1e-9]):\n\n%s\n",
-              alphas.size(), deltas.size(), md.c_str());
-  if (!o.out.empty())
-    std::printf("wrote %s/bounds_table.csv and %s/bounds_table.md\n", o.out.c_str(), o.out.c_str());
+  std::printf("Theorem 1 over %zu alpha x %zu delta (1 - observed/bound must lie in [0, 1e-9]):\n\n%s\n", alphas.size(),
+              deltas.size(), md.c_str());
+  if (!o.out.empty()) std::printf("wrote %s/bounds_table.csv and %s/bounds_table.md\n", o.out.c_str(), o.out.c_str());
   std::printf("verdict: %s -> exit %d\n", all ? "Theorem 1 holds at every point" : "some point FAILS", code);
   return code;
 }
@@ -328,9 +328,10 @@ int run_signal(const VerifyOptions& o) {
     std::cout << j.dump(2) << "\n";
     return code;
   }
-  std::printf("Theorem 1 along the recorded errors of %s (alpha = %s, delta = %s; %zu samples per joint, "
-              "pairs up to %d samples apart)\n",
-              o.run.c_str(), g(alpha).c_str(), g(delta).c_str(), e.front().size(), o.window);
+  std::printf(
+      "Theorem 1 along the recorded errors of %s (alpha = %s, delta = %s; %zu samples per joint, "
+      "pairs up to %d samples apart)\n",
+      o.run.c_str(), g(alpha).c_str(), g(delta).c_str(), e.front().size(), o.window);
   std::printf("  E = %.10g, L = %.10g\n", E, L);
   std::printf("%-6s %12s %14s %10s %14s %10s %s\n", "joint", "max|e|", "max|phi-psi|", "/E", "max quotient", "/L",
               "verdict");
@@ -342,8 +343,9 @@ int run_signal(const VerifyOptions& o) {
                 r.max_quotient_window, r.max_quotient_window / L,
                 r.error_within && r.lipschitz_within ? "within" : "EXCEEDS");
   }
-  std::printf("(/E, /L: observed over bound; a signal reaches 1 only if it samples |e| = delta alpha/(1+alpha) "
-              "or a pair straddling nothing but the layer edge)\n");
+  std::printf(
+      "(/E, /L: observed over bound, never above 1; /E nears 1 when the signal passes |e| = "
+      "delta alpha/(1+alpha), /L when two close samples lie just inside |e| = delta)\n");
   if (with_interval) std::printf("%s", interval_text(iv, alpha, o.eps_max, o.lip_max, delta).c_str());
   std::printf("verdict: %s -> exit %d\n", all ? "every joint within both bounds" : "a bound is EXCEEDED", code);
   return code;
@@ -370,12 +372,14 @@ void register_verify_bounds(Registry& r) {
   auto* table = sub->add_flag("--table", o->table, "Sweep alpha x delta grids and print/write the table");
   sub->add_option("--alphas", o->alphas, "--table: comma-separated alphas, e.g. 0.2,0.5,0.8")->needs(table);
   sub->add_option("--deltas", o->deltas, "--table: comma-separated deltas, e.g. 1e-3,1e-2,1e-1")->needs(table);
-  sub->add_option("--config", o->config, "--table: a TOML with a [bounds] table (alphas, deltas), e.g. configs/bounds.toml")
+  sub->add_option("--config", o->config,
+                  "--table: a TOML with a [bounds] table (alphas, deltas), e.g. configs/bounds.toml")
       ->needs(table);
   sub->add_option("--out", o->out, "--table: write <DIR>/bounds_table.csv and <DIR>/bounds_table.md")->needs(table);
-  auto* run = sub->add_option("--run", o->run,
-                              "Check the bounds along e1..eN of <DIR>/timeseries.csv (alpha, delta from <DIR>/record.json "
-                              "unless given)");
+  auto* run =
+      sub->add_option("--run", o->run,
+                      "Check the bounds along e1..eN of <DIR>/timeseries.csv (alpha, delta from <DIR>/record.json "
+                      "unless given)");
   sub->add_option("--window", o->window, "--run: difference quotients of samples up to this far apart")
       ->capture_default_str()
       ->needs(run);

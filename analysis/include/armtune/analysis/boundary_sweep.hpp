@@ -38,20 +38,20 @@ std::vector<double> sweep_multipliers(double span, int points);
 
 // One simulated point of the sweep.
 struct BoundarySweepPoint {
-  std::size_t index = 0;           // k
-  double multiplier = 1.0;         // m_k
-  std::vector<double> value;       // x_kj per joint (n), unit of e (delta) or of s (Phi)
-  std::string status = "ok";       // RunResult::status ("ok" | "diverged" | "truncated")
-  std::string reason;              // why a run stopped early
-  double J = 0.0;                  // SPEC §6 cost of the run
+  std::size_t index = 0;              // k
+  double multiplier = 1.0;            // m_k
+  std::vector<double> value;          // x_kj per joint (n), unit of e (delta) or of s (Phi)
+  std::string status = "ok";          // RunResult::status ("ok" | "diverged" | "truncated")
+  std::string reason;                 // why a run stopped early
+  double J = 0.0;                     // SPEC §6 cost of the run
   std::vector<JointMetrics> metrics;  // per joint (n); empty if the run did not record them
-  double wall_seconds = 0.0;       // s, this point's run
+  double wall_seconds = 0.0;          // s, this point's run
 };
 
 struct BoundarySweep {
-  std::string param;                      // "delta" | "Phi"
-  std::string law;                        // the swept law
-  std::vector<double> chosen;             // x at m = 1, per joint (n)
+  std::string param;                       // "delta" | "Phi"
+  std::string law;                         // the swept law
+  std::vector<double> chosen;              // x at m = 1, per joint (n)
   std::vector<BoundarySweepPoint> points;  // by index k (independent of the thread count)
   int threads_used = 1;
 };
@@ -74,6 +74,10 @@ struct SweepFitSettings {
   double relative_loss_scale = 0.1;  // >= 0; 0 keeps fit.loss_scale as given
 };
 
+// Throws std::invalid_argument for an unknown model or loss name or a negative/non-finite
+// relative_loss_scale (so a caller can check before running the sweep).
+void validate(const SweepFitSettings& settings);
+
 // One fitted curve: metric ("mae_ss" | "chatter_pp") of joint (0-based) against x_kj.
 struct SweepCurveFit {
   int joint = 0;
@@ -86,8 +90,7 @@ struct SweepCurveFit {
 
 // Fits mae_ss and chatter_pp of every joint (order: joint-major, mae_ss first). A curve whose
 // fit throws (too few successful points, flat data the model cannot take, …) is returned with
-// ok = false and the message; it never throws for the data. Throws std::invalid_argument for a
-// bad model/loss name or a negative relative_loss_scale.
+// ok = false and the message; it never throws for the data. Throws like validate(settings).
 std::vector<SweepCurveFit> fit_boundary_sweep(const BoundarySweep& sweep, const SweepFitSettings& settings);
 
 }  // namespace armtune
