@@ -36,7 +36,11 @@ void apply_params_file(ConfigDoc& doc, const std::string& params_file, const std
       root.number(k, r);
   }
   params->check_unknown();
-  doc.merge("controllers." + law, *params, {"law", "meta"});
+  // --set wins over the params file: keys set on the command line are not merged.
+  std::vector<std::string> skip = {"law", "meta"};
+  for (const std::string& k : root.keys())
+    if (doc.overridden("controllers." + law + "." + k)) skip.push_back(k);
+  doc.merge("controllers." + law, *params, skip);
 }
 
 Experiment load_experiment(const std::string& path, const LoadOptions& options) {

@@ -97,15 +97,12 @@ ParameterSpace read_parameter_space(const ConfigNode& node, const std::string& l
     d.name = e.string("name");
     d.joint = static_cast<int>(e.integer("joint", 0, n)) - 1;
     d.tuned = e.boolean("tuned");
-    if (d.tuned) {
-      d.lower = e.number("lower", Range::any());
-      d.upper = e.number("upper", Range::any());
-      d.log_scale = e.string("scale", {"linear", "log"}) == "log";
-      e.mark_used("value");
-    } else {
-      d.value = e.number("value", Range::any());
-      for (const char* k : {"lower", "upper", "scale"}) e.mark_used(k);
-    }
+    // A tuned entry needs bounds and a scale, a fixed one a value; the other keys may stay in
+    // the file (to switch `tuned` back and forth) and are checked all the same.
+    if (d.tuned || e.has("lower")) d.lower = e.number("lower", Range::any());
+    if (d.tuned || e.has("upper")) d.upper = e.number("upper", Range::any());
+    if (d.tuned || e.has("scale")) d.log_scale = e.string("scale", {"linear", "log"}) == "log";
+    if (!d.tuned || e.has("value")) d.value = e.number("value", Range::any());
     defs.push_back(d);
   }
   try {

@@ -1,6 +1,6 @@
 // Validated reading of TOML configuration files. Every value is checked on load; the first bad
 // value stops with one message naming the file, the dotted key and what is allowed, e.g.
-//   configs/paper.toml: controller.mu = 1.5: must be in (0, 1)
+//   configs/paper.toml: controllers.rbf-iitsmc.mu = 1.5: must be in (0, 1)
 // Every key that is not read by the loader is reported as unknown (check_unknown()).
 #pragma once
 
