@@ -26,6 +26,8 @@ void register_compare(Registry& r);
 void register_tune(Registry& r);
 void register_verify_bounds(Registry& r);
 void register_sweep_boundary(Registry& r);
+void register_study(Registry& r);
+void register_sweep_weights(Registry& r);
 
 // Options every experiment command shares.
 struct ExperimentArgs {

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   register_tune(reg);
   register_verify_bounds(reg);
   register_sweep_boundary(reg);
+  register_study(reg);
+  register_sweep_weights(reg);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

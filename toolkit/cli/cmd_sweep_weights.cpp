@@ -1,0 +1,165 @@
+// armtune sweep-weights: re-tune with each cost weight raised and lowered (paper Table 5; SPEC
+// §8 "Cost-weight sensitivity"; issue 5).
+#include <cstdio>
+#include <memory>
+
+#include "armtune/analysis/study_config.hpp"
+#include "armtune/analysis/study_summary.hpp"
+#include "armtune/toolkit/run_record.hpp"
+#include "commands.hpp"
+#include "load.hpp"
+#include "study_common.hpp"
+#include "study_plots.hpp"
+
+namespace armtune::cli {
+
+namespace {
+
+struct SweepWeightsOptions {
+  ExperimentArgs x;
+  std::string weights;
+  double perturb = 0.0;
+  std::string optimizer;
+  std::size_t runs = 0;
+  std::size_t budget = 0;
+  long seed_base = -1;
+  long threads = 0;
+  std::string out = "out/sweep-weights";
+  bool plots = false;
+};
+
+// Position of a canonical weight name in WeightVector.
+std::size_t weight_index(const std::string& name) {
+  std::size_t i = 0;
+  while (i + 1 < kWeightNames.size() && kWeightNames[i] != name) ++i;
+  return i;
+}
+
+WeightVector weights_of(const Experiment& x) {
+  const CostWeights& w = x.cost.weights;
+  return {w.w_ss, w.w_tv, w.w_os, w.w_ts};
+}
+
+int run_sweep_weights(const SweepWeightsOptions& o) {
+  Loaded l = load_config(o.x);
+  if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune sweep-weights needs a [tuning] table)");
+  SweepWeightsConfig sw = l.sweep_weights ? *l.sweep_weights : SweepWeightsConfig{};
+  if (!l.sweep_weights) sw.seed_base = l.x.seed;
+  if (!o.weights.empty()) sw.weights = canonical_weight_list(split_list(o.weights), "--weights");
+  if (o.perturb != 0.0) {
+    if (!(o.perturb > 0.0 && o.perturb < 1.0)) throw std::invalid_argument("--perturb must be in (0, 1)");
+    sw.perturb = o.perturb;
+  }
+  if (!o.optimizer.empty()) {
+    validate_optimizer_list({o.optimizer}, "--optimizer");
+    sw.optimizer = o.optimizer;
+  }
+  if (o.runs > 0) sw.runs = o.runs;
+  if (o.seed_base >= 0) sw.seed_base = static_cast<std::uint64_t>(o.seed_base);
+  TuningConfig base_t = *l.tuning;
+  override_tuning(base_t, sw.optimizer, o.budget, o.threads);
+
+  const nlohmann::json settings = run_settings(
+      l.x, base_t, {{"seed_base", sw.seed_base}, {"optimizer", sw.optimizer}, {"perturb", sw.perturb}});
+  const std::string fp = settings_fingerprint(settings);
+  claim_output_dir(o.out, "sweep-weights", settings);
+
+  // The cases: the baseline, then each weight raised and lowered. Each is the config loaded again
+  // with that weight set, so its record's config holds the weights it was tuned with.
+  const WeightVector w0 = weights_of(l.x);
+  std::vector<WeightCase> cases;
+  cases.push_back({"baseline", "", 1.0, w0, {}});
+  for (const std::string& name : sw.weights) {
+    const std::size_t i = weight_index(name);
+    for (int sign : {+1, -1}) {
+      WeightCase c{name + (sign > 0 ? "_up" : "_down"), name, 1.0 + sign * sw.perturb, w0, {}};
+      c.weights[i] = w0[i] * c.factor;
+      cases.push_back(c);
+    }
+  }
+  std::vector<std::unique_ptr<Loaded>> loads;
+  std::vector<TuneJob> jobs;
+  for (const WeightCase& c : cases) {
+    ExperimentArgs a = o.x;
+    if (!c.weight.empty()) a.sets.push_back("cost." + c.weight + "=" + exact_number(c.weights[weight_index(c.weight)]));
+    loads.push_back(std::make_unique<Loaded>(load_config(a)));
+    const Loaded& lc = *loads.back();
+    for (std::size_t r = 1; r <= sw.runs; ++r) {
+      TuneJob j;
+      j.label = c.name + " run " + std::to_string(r) + "/" + std::to_string(sw.runs);
+      j.dir = o.out + "/runs/" + c.name + "/" + std::to_string(r);
+      j.x = &lc.x;
+      j.tuning = *lc.tuning;
+      override_tuning(j.tuning, sw.optimizer, o.budget, o.threads);
+      j.seed = study_run_seed(sw.seed_base, r);
+      j.command = "sweep-weights";
+      nlohmann::json wj;
+      for (std::size_t i = 0; i < 4; ++i) wj[kWeightNames[i]] = c.weights[i];
+      j.extra = {{"fingerprint", fp}, {"case", c.name},         {"weight", c.weight}, {"factor", c.factor},
+                 {"weights", wj},     {"optimizer", sw.optimizer}, {"run", r},        {"seed_base", sw.seed_base},
+                 {"seed", j.seed}};
+      jobs.push_back(std::move(j));
+    }
+  }
+  std::fprintf(stderr, "sweep-weights: %zu cases x %zu runs with %s, budget %zu evaluations each, output %s\n",
+               cases.size(), sw.runs, sw.optimizer.c_str(), base_t.stop.max_evaluations, o.out.c_str());
+  run_jobs(jobs, "sweep-weights");
+
+  std::size_t k = 0;
+  for (WeightCase& c : cases) {
+    for (std::size_t r = 1; r <= sw.runs; ++r, ++k) {
+      const FinishedRun f = read_run(jobs[k].dir);
+      if (f.mae_ss.empty()) throw ConfigError(jobs[k].dir + "/record.json: no per-joint metrics of the best run");
+      c.runs.push_back({f.best_cost, f.mae_ss, f.chatter_pp});
+    }
+  }
+  const std::vector<WeightRow> rows = summarize_weight_sweep(cases);
+  char pct[32];
+  std::snprintf(pct, sizeof(pct), "%g %%", 100.0 * sw.perturb);
+  const std::string context = "Config `" + o.x.config + "` on the " + l.x.plant.kind + " plant; each case re-tuned by " +
+                              sw.optimizer + " (" + std::to_string(sw.runs) + " run(s), budget " +
+                              std::to_string(base_t.stop.max_evaluations) + ", seed_base " +
+                              std::to_string(sw.seed_base) + "); weights changed by ±" + pct +
+                              ". Settings fingerprint " + fp + ".";
+  write_file_atomic(o.out + "/weights.csv", weight_sweep_csv(rows));
+  write_file_atomic(o.out + "/weights.md", weight_sweep_markdown(rows, context));
+
+  std::printf("%-12s %10s %10s %12s %12s %14s\n", "case", "w_ss", "w_tv", "best J", "J1 MAE", "max chatter");
+  for (const WeightRow& r : rows)
+    std::printf("%-12s %10.4g %10.4g %12.6g %12.4e %14.5g\n", r.name.c_str(), r.weights[0], r.weights[1],
+                r.best_cost_mean, r.mae1_mean, r.chatter_max_mean);
+  std::printf("wrote %s/weights.csv, %s/weights.md and runs/<case>/<r>/\n", o.out.c_str(), o.out.c_str());
+  if (o.plots)
+    std::printf("figure %s\n",
+                plot_weight_tradeoff(o.out, rows, sw.optimizer + ", ±" + pct + ", " + std::to_string(sw.runs) +
+                                                      " run(s) per case").c_str());
+  return 0;
+}
+
+}  // namespace
+
+void register_sweep_weights(Registry& r) {
+  auto o = std::make_shared<SweepWeightsOptions>();
+  CLI::App* sub = r.app->add_subcommand(
+      "sweep-weights", "Re-tune with each cost weight raised and lowered; MAE / chattering per case (resumable)");
+  sub->add_option("--config", o->x.config, "Experiment config with [tuning] (and optionally [sweep_weights])")
+      ->required();
+  sub->add_option("--weights", o->weights,
+                  "Comma-separated weights to perturb: w_ss (w1), w_tv (w2), w_os (w3), w_ts (w4) "
+                  "(default: sweep_weights.weights)");
+  sub->add_option("--perturb", o->perturb, "Relative change, in (0, 1) (default: sweep_weights.perturb)");
+  sub->add_option("--optimizer", o->optimizer, "Optimiser that re-tunes each case (default: sweep_weights.optimizer)");
+  sub->add_option("--runs", o->runs, "Seeded runs per case (default: sweep_weights.runs)")->check(CLI::PositiveNumber);
+  sub->add_option("--budget", o->budget, "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
+  sub->add_option("--seed-base", o->seed_base, "Seed base S (default: sweep_weights.seed_base, else the config's seed)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
+  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
+      ->check(CLI::IsMember({"analytic", "ode"}));
+  sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
+  sub->add_flag("--plots", o->plots, "Write tradeoff.png (MAE against chattering per case)");
+  add_set_option(sub, o->x.sets);
+  r.add(sub, [o] { return run_sweep_weights(*o); });
+}
+
+}  // namespace armtune::cli

@@ -1,0 +1,219 @@
+#include "study_common.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "armtune/toolkit/run_record.hpp"
+#include "tune_outputs.hpp"
+
+namespace armtune::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json read_json(const std::string& path) {
+  try {
+    return nlohmann::json::parse(read_text(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(path + ": not a valid JSON file (" + e.what() + "); remove it to recompute");
+  }
+}
+
+double number_or_nan(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : kMissing; }
+
+// "/a/b/0" -> "a.b[0]"-like dotted text for messages.
+std::string dotted(const std::string& pointer) {
+  std::string s = pointer.empty() ? std::string() : pointer.substr(1);
+  for (char& c : s)
+    if (c == '/') c = '.';
+  return s;
+}
+
+std::string short_json(const nlohmann::json& j) {
+  std::string s = j.dump();
+  return s.size() > 40 ? s.substr(0, 37) + "..." : s;
+}
+
+}  // namespace
+
+std::string optimizer_dir_name(const std::string& optimizer) {
+  std::string s = optimizer;
+  for (char& c : s)
+    if (c == ':') c = '_';
+  return s;
+}
+
+std::string exact_number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  std::string s(buf);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float
+  return s;
+}
+
+nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nlohmann::json& extra) {
+  nlohmann::json config = nlohmann::json::parse(x.doc->to_json());
+  for (const char* k : {"base", "study", "sweep_weights"}) config.erase(k);
+  if (config.contains("tuning")) {
+    config["tuning"].erase("threads");
+    config["tuning"].erase("optimizer");
+  }
+  nlohmann::json s;
+  s["config"] = config;
+  s["plant"] = x.plant.kind;
+  s["max_evaluations"] = t.stop.max_evaluations;
+  s["max_iterations"] = t.stop.max_iterations == std::numeric_limits<std::size_t>::max()
+                            ? nlohmann::json(nullptr)
+                            : nlohmann::json(t.stop.max_iterations);
+  for (auto it = extra.begin(); it != extra.end(); ++it) s[it.key()] = it.value();
+  return s;
+}
+
+std::string settings_fingerprint(const nlohmann::json& settings) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64 offset basis
+  for (unsigned char c : settings.dump()) {
+    h ^= c;
+    h *= 0x100000001b3ULL;  // FNV prime
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+void claim_output_dir(const std::string& dir, const std::string& command, const nlohmann::json& settings) {
+  const std::string path = dir + "/study.json";
+  const std::string fp = settings_fingerprint(settings);
+  if (!fs::exists(path)) {
+    nlohmann::json j = {{"command", command}, {"fingerprint", fp}, {"settings", settings}};
+    write_file_atomic(path, j.dump(2) + "\n");
+    return;
+  }
+  const nlohmann::json old = read_json(path);
+  const std::string old_cmd = old.value("command", std::string());
+  if (old_cmd != command)
+    throw ConfigError(path + ": " + dir + " holds the output of `armtune " + old_cmd + "`, not of `armtune " +
+                      command + "`; use another --out");
+  if (old.value("fingerprint", std::string()) == fp) return;
+  std::string diffs;
+  int shown = 0;
+  const nlohmann::json patch = nlohmann::json::diff(old.value("settings", nlohmann::json::object()), settings);
+  for (const nlohmann::json& op : patch) {
+    if (shown == 5) {
+      diffs += ", ...";
+      break;
+    }
+    const std::string p = op.value("path", std::string());
+    const std::string kind = op.value("op", std::string());
+    nlohmann::json::json_pointer ptr(p);
+    const nlohmann::json& before = old["settings"];
+    std::string was = before.contains(ptr) ? short_json(before.at(ptr)) : "(absent)";
+    std::string now = kind == "remove" ? "(absent)" : short_json(op.value("value", nlohmann::json()));
+    diffs += (shown ? ", " : "") + dotted(p) + ": " + was + " -> " + now;
+    ++shown;
+  }
+  throw ConfigError(path + ": " + dir + " holds a " + command + " with other settings (" + diffs +
+                    "); its runs cannot be mixed with these. Use another --out, or remove " + dir +
+                    " to start over");
+}
+
+bool run_finished(const std::string& dir) { return fs::exists(dir + "/record.json"); }
+
+void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
+  std::vector<const TuneJob*> todo;
+  std::size_t finished = 0;
+  for (const TuneJob& j : jobs) {
+    if (!run_finished(j.dir)) {
+      todo.push_back(&j);
+      continue;
+    }
+    const nlohmann::json rec = read_json(j.dir + "/record.json");
+    const std::string fp = rec.contains("study") ? rec["study"].value("fingerprint", std::string()) : "";
+    if (fp != j.extra.value("fingerprint", std::string()))
+      throw ConfigError(j.dir + "/record.json: a run of another " + what + " (fingerprint " + fp +
+                        "); remove it or use another --out");
+    ++finished;
+  }
+  if (finished > 0)
+    std::fprintf(stderr, "%s: skipping %zu finished runs (of %zu); %zu to do\n", what.c_str(), finished, jobs.size(),
+                 todo.size());
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < todo.size(); ++k) {
+    const TuneJob& j = *todo[k];
+    std::fprintf(stderr, "%s: %s, seed %llu (%zu of %zu to do)\n", what.c_str(), j.label.c_str(),
+                 static_cast<unsigned long long>(j.seed), k + 1, todo.size());
+    const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, what + " " + j.label);
+    write_file_atomic(j.dir + "/convergence.csv", convergence_csv(r.opt.log));
+    write_file_atomic(j.dir + "/best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
+    nlohmann::json rec = tune_record(*j.x, j.tuning, r, j.seed);
+    rec["command"] = j.command;
+    rec["study"] = j.extra;
+    write_file_atomic(j.dir + "/record.json", rec.dump(2) + "\n");  // last: marks the run finished
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double left = el / static_cast<double>(k + 1) * static_cast<double>(todo.size() - k - 1);
+    std::fprintf(stderr, "%s: %s: best J %.6g in %.1f s; %zu/%zu runs done, %.0f s elapsed, ~%.0f s left\n",
+                 what.c_str(), j.label.c_str(), r.opt.best_value, r.opt.wall_seconds, finished + k + 1, jobs.size(),
+                 el, left);
+  }
+}
+
+FinishedRun read_run(const std::string& dir) {
+  FinishedRun f;
+  f.record = read_json(dir + "/record.json");
+  const nlohmann::json& rec = f.record;
+  f.best_cost = number_or_nan(rec.value("best_J", nlohmann::json()));
+  f.evaluations = number_or_nan(rec.value("evaluations", nlohmann::json()));
+  f.wall_seconds = number_or_nan(rec.value("wall_seconds", nlohmann::json()));
+  const nlohmann::json::json_pointer per("/best_run/metrics/per_joint");
+  if (rec.contains(per)) {
+    for (const nlohmann::json& m : rec.at(per)) {
+      f.mae_ss.push_back(number_or_nan(m.value("mae_ss", nlohmann::json())));
+      f.chatter_pp.push_back(number_or_nan(m.value("chatter_pp", nlohmann::json())));
+    }
+  }
+  if (!std::isfinite(f.best_cost)) throw ConfigError(dir + "/record.json: best_J is missing or not finite");
+  return f;
+}
+
+std::pair<StepCurve, StepCurve> read_convergence_curves(const std::string& dir) {
+  std::istringstream in(read_text(dir + "/convergence.csv"));
+  std::string line;
+  std::getline(in, line);  // header: iteration,evaluations,best,...
+  StepCurve by_iter, by_eval;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::istringstream ls(line);
+    std::string a, b, c;
+    std::getline(ls, a, ',');
+    std::getline(ls, b, ',');
+    std::getline(ls, c, ',');
+    const double it = std::stod(a), ev = std::stod(b), best = std::stod(c);
+    if (by_iter.x.empty() || it > by_iter.x.back()) {
+      by_iter.x.push_back(it);
+      by_iter.y.push_back(best);
+    }
+    if (!by_eval.x.empty() && ev <= by_eval.x.back()) {
+      by_eval.y.back() = std::min(by_eval.y.back(), best);  // no new evaluations: keep one point
+    } else {
+      by_eval.x.push_back(ev);
+      by_eval.y.push_back(best);
+    }
+  }
+  if (by_iter.x.empty()) throw ConfigError(dir + "/convergence.csv: no records");
+  return {by_iter, by_eval};
+}
+
+}  // namespace armtune::cli
