@@ -1,5 +1,6 @@
 // Issue 2: the analytic dynamics of the paper's true UR3 (nominal × 1.2) — RNEA, CRBA, the
-// Christoffel product C·v and one forward-dynamics evaluation — at states taken along the
+// Christoffel product C·v, the two-rate inverse dynamics M a + C(q,dq) v + G (the sliding-mode
+// laws' nominal model) and one forward-dynamics evaluation — at states taken along the
 // paper's computed-torque trajectory (256 states cycled, so no benchmark sees one fixed input).
 #include <benchmark/benchmark.h>
 
@@ -65,6 +66,17 @@ void BM_coriolis_times(benchmark::State& state) {
   }
 }
 
+void BM_two_rate(benchmark::State& state) {
+  const DynamicsFixture& f = fixture();
+  ArmData data(f.model);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t j = (i + 1) & 255u;  // a second rate vector from another state
+    benchmark::DoNotOptimize(inverse_dynamics_two_rate(f.model, data, f.q[i], f.dq[i], f.dq[j], f.ddq[i]).data());
+    i = j;
+  }
+}
+
 void BM_forward_dynamics(benchmark::State& state) {
   const DynamicsFixture& f = fixture();
   ArmData data(f.model);
@@ -78,6 +90,7 @@ void BM_forward_dynamics(benchmark::State& state) {
 BENCHMARK(BM_rnea)->Name("dynamics/rnea");
 BENCHMARK(BM_crba)->Name("dynamics/crba");
 BENCHMARK(BM_coriolis_times)->Name("dynamics/coriolis_times");
+BENCHMARK(BM_two_rate)->Name("dynamics/inverse_dynamics_two_rate");
 BENCHMARK(BM_forward_dynamics)->Name("dynamics/forward_dynamics");
 
 }  // namespace

@@ -39,6 +39,37 @@ double armature_of(const ArmModel& model, int k) {
   return model.armature.size() == 0 ? 0.0 : model.armature[k];
 }
 
+// The hot loops work on three plain doubles per vector rather than Eigen::Vector3d: GCC splits
+// a Vector3d into a 2-lane and a 1-lane part and spills them through the stack, and the mixed-
+// width reloads defeat store-to-load forwarding (measured: a quarter of Newton–Euler's time).
+struct V3 {
+  double x, y, z;
+};
+inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline V3& operator+=(V3& a, const V3& b) { return a = a + b; }
+inline V3 operator*(double s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
+inline V3 cross(const V3& a, const V3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline V3 load(const Vector3d& v) { return {v[0], v[1], v[2]}; }
+inline void store(Vector3d& out, const V3& v) {
+  out[0] = v.x;
+  out[1] = v.y;
+  out[2] = v.z;
+}
+
+// A symmetric 3×3 matrix (inertia), upper triangle.
+struct Sym3 {
+  double xx, xy, xz, yy, yz, zz;
+};
+inline Sym3 load_sym(const Matrix3d& m) { return {m(0, 0), m(0, 1), m(0, 2), m(1, 1), m(1, 2), m(2, 2)}; }
+inline V3 operator*(const Sym3& I, const V3& v) {
+  return {I.xx * v.x + I.xy * v.y + I.xz * v.z, I.xy * v.x + I.yy * v.y + I.yz * v.z,
+          I.xz * v.x + I.yz * v.y + I.zz * v.z};
+}
+
 // One Newton–Euler pass on the kinematics already in `d`, written to `out`:
 //   out = Σ_k J_kᵀ [m_k a_ck ; I_k α_k + n_k]   (+ armature ⊙ ddq when kAcc)
 // with the recursions (base coordinates, link k, joint axis z_k through o_{k-1}, r_k = o_k − o_{k-1})
@@ -50,91 +81,140 @@ double armature_of(const ArmModel& model, int k) {
 // With v = dq this is the classical RNEA. With two rates, α_k = J̇_ω(dq) v and a_ck = J̇_v(dq) v,
 // and the symmetrised gyroscopic term makes the sum the Christoffel product C(q,dq) v (derived
 // from the body-frame Maurer–Cartan relation ∂_i J_k − ∂_k J_i = J_k × J_i of a serial chain).
+// Every term is linear in (ddq, v, g) at fixed (q, dq), so all four flags on give
+// M ddq + C(q,dq) v + G (inverse_dynamics_two_rate).
 template <bool kVel, bool kTwo, bool kAcc, bool kGrav>
 void newton_euler(const ArmModel& model, ArmData& d, const double* dq, const double* v, const double* ddq,
                   VectorXd& out) {
   const int n = d.n;
-  Vector3d omega_prev = Vector3d::Zero();
-  Vector3d omega_v_prev = Vector3d::Zero();
-  Vector3d alpha = Vector3d::Zero();
-  Vector3d beta = kGrav ? Vector3d(-model.gravity) : Vector3d(Vector3d::Zero());
+  V3 omega_prev{0.0, 0.0, 0.0};
+  V3 omega_v_prev{0.0, 0.0, 0.0};
+  V3 alpha{0.0, 0.0, 0.0};
+  V3 beta{0.0, 0.0, 0.0};
+  if constexpr (kGrav) beta = V3{-model.gravity[0], -model.gravity[1], -model.gravity[2]};
   for (int k = 0; k < n; ++k) {
-    const LinkParams& link = model.links[k];
-    const Vector3d& z = d.joint_axis[k];
-    const Matrix3d& I = d.inertia_world[k];
-    const Vector3d r = d.origin[k] - d.joint_origin[k];
-    const Vector3d s = d.com[k] - d.origin[k];
-    Vector3d acc_c;
-    Vector3d n_k;
-    if constexpr (kAcc) alpha += z * ddq[k];
+    const V3 z = load(d.joint_axis[k]);
+    const Sym3 I = load_sym(d.inertia_world[k]);
+    const V3 o = load(d.origin[k]);
+    const V3 c = load(d.com[k]);
+    const V3 r = o - load(d.joint_origin[k]);
+    const V3 s = c - o;
+    V3 acc_c;
+    V3 n_k;
+    if constexpr (kAcc) alpha += ddq[k] * z;
     if constexpr (kVel) {
       const double rate_v = kTwo ? v[k] : dq[k];
-      alpha += omega_prev.cross(z) * rate_v;
-      const Vector3d omega = omega_prev + z * dq[k];
-      const Vector3d omega_v = kTwo ? Vector3d(omega_v_prev + z * v[k]) : omega;
-      beta += alpha.cross(r) + omega_v.cross(omega.cross(r));
-      acc_c = beta + alpha.cross(s) + omega_v.cross(omega.cross(s));
-      const Vector3d I_omega = I * omega;
+      alpha += rate_v * cross(omega_prev, z);
+      const V3 omega = omega_prev + dq[k] * z;
+      const V3 omega_v = kTwo ? omega_v_prev + v[k] * z : omega;
+      beta += cross(alpha, r) + cross(omega_v, cross(omega, r));
+      acc_c = beta + cross(alpha, s) + cross(omega_v, cross(omega, s));
+      const V3 I_omega = I * omega;
       if constexpr (kTwo) {
-        const Vector3d I_omega_v = I * omega_v;
-        n_k = I * alpha + 0.5 * (omega.cross(I_omega_v) + omega_v.cross(I_omega) - I * omega.cross(omega_v));
+        const V3 I_omega_v = I * omega_v;
+        n_k = I * alpha + 0.5 * (cross(omega, I_omega_v) + cross(omega_v, I_omega) - I * cross(omega, omega_v));
         omega_v_prev = omega_v;
       } else {
-        n_k = I * alpha + omega.cross(I_omega);
+        n_k = I * alpha + cross(omega, I_omega);
       }
       omega_prev = omega;
     } else {
-      beta += alpha.cross(r);
-      acc_c = beta + alpha.cross(s);
+      beta += cross(alpha, r);
+      acc_c = beta + cross(alpha, s);
       n_k = I * alpha;
     }
-    d.force[k] = link.mass * acc_c;
-    d.moment[k] = n_k + d.com[k].cross(d.force[k]);
+    const V3 f_k = model.links[k].mass * acc_c;
+    store(d.force[k], f_k);
+    store(d.moment[k], n_k + cross(c, f_k));
   }
   // τ_k = z_k · (moment of the subtree about o_{k-1}) = z_k · n_0 + (o_{k-1} × z_k) · f.
-  Vector3d f = Vector3d::Zero();
-  Vector3d m0 = Vector3d::Zero();
+  V3 f{0.0, 0.0, 0.0};
+  V3 m0{0.0, 0.0, 0.0};
   for (int k = n - 1; k >= 0; --k) {
-    f += d.force[k];
-    m0 += d.moment[k];
-    double t = d.joint_axis[k].dot(m0) + d.plucker[k].dot(f);
+    f += load(d.force[k]);
+    m0 += load(d.moment[k]);
+    double t = dot(load(d.joint_axis[k]), m0) + dot(load(d.plucker[k]), f);
     if constexpr (kAcc) t += armature_of(model, k) * ddq[k];
     out[k] = t;
   }
 }
 
-// CRBA on the kinematics already in `d`. Joint i moves subtree i with the unit twist
-// (z_i, o_{i-1} × z_i); its momentum about the base origin is p = z × h + m (o × z),
-// L = I_c z + h × (o × z), and M_ji = z_j · L + (o_{j-1} × z_j) · p for j <= i.
+// CRBA on the kinematics already in `d`, in one backward pass. Joint i moves subtree i with the
+// unit twist (z_i, o_{i-1} × z_i); with the subtree's mass m, first moment h = Σ m c and inertia
+// I_c about the base origin, its momentum is p = z × h + m (o × z), L = I_c z + h × (o × z), and
+// M_ji = z_j · L + (o_{j-1} × z_j) · p for j <= i. The running subtree sums stay in registers
+// (reloading a just-stored Matrix3d stalled on store forwarding).
 void composite_rigid_body(const ArmModel& model, ArmData& d) {
   const int n = d.n;
-  for (int k = n - 1; k >= 0; --k) {
-    const double m = model.links[k].mass;
-    const Vector3d& c = d.com[k];
-    Matrix3d Ik = d.inertia_world[k] - m * c * c.transpose();
-    Ik.diagonal().array() += m * c.squaredNorm();
-    if (k == n - 1) {
-      d.comp_inertia[k] = Ik;
-      d.comp_first[k] = m * c;
-      d.comp_mass[k] = m;
-    } else {
-      d.comp_inertia[k] = d.comp_inertia[k + 1] + Ik;
-      d.comp_first[k] = d.comp_first[k + 1] + m * c;
-      d.comp_mass[k] = d.comp_mass[k + 1] + m;
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    const Vector3d& z = d.joint_axis[i];
-    const Vector3d& h = d.comp_first[i];
-    const Vector3d p = z.cross(h) + d.comp_mass[i] * d.plucker[i];
-    const Vector3d L = d.comp_inertia[i] * z + h.cross(d.plucker[i]);
+  double* M = d.M.data();
+  Sym3 Ic{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  V3 h{0.0, 0.0, 0.0};
+  double mass = 0.0;
+  for (int i = n - 1; i >= 0; --i) {
+    const double m = model.links[i].mass;
+    const V3 c = load(d.com[i]);
+    const Sym3 Iw = load_sym(d.inertia_world[i]);
+    // parallel-axis shift to the base origin: I_w + m (|c|² 1 − c cᵀ)
+    const double mc2 = m * dot(c, c);
+    Ic.xx += Iw.xx - m * c.x * c.x + mc2;
+    Ic.xy += Iw.xy - m * c.x * c.y;
+    Ic.xz += Iw.xz - m * c.x * c.z;
+    Ic.yy += Iw.yy - m * c.y * c.y + mc2;
+    Ic.yz += Iw.yz - m * c.y * c.z;
+    Ic.zz += Iw.zz - m * c.z * c.z + mc2;
+    h += m * c;
+    mass += m;
+    Matrix3d& comp = d.comp_inertia[i];
+    comp << Ic.xx, Ic.xy, Ic.xz, Ic.xy, Ic.yy, Ic.yz, Ic.xz, Ic.yz, Ic.zz;
+    store(d.comp_first[i], h);
+    d.comp_mass[i] = mass;
+
+    const V3 z = load(d.joint_axis[i]);
+    const V3 pl = load(d.plucker[i]);
+    const V3 p = cross(z, h) + mass * pl;
+    const V3 L = Ic * z + cross(h, pl);
     for (int j = 0; j < i; ++j) {
-      const double mji = d.joint_axis[j].dot(L) + d.plucker[j].dot(p);
-      d.M(j, i) = mji;
-      d.M(i, j) = mji;
+      const double mji = dot(load(d.joint_axis[j]), L) + dot(load(d.plucker[j]), p);
+      M[j + i * n] = mji;
+      M[i + j * n] = mji;
     }
-    d.M(i, i) = z.dot(L) + d.plucker[i].dot(p) + armature_of(model, i);
+    M[i + i * n] = dot(z, L) + dot(pl, p) + armature_of(model, i);
   }
+}
+
+// LDLᵀ factorisation M = L D Lᵀ (unit lower L below the diagonal of `F`, D on its diagonal, 1/D
+// in `inv_d`) and the solve of M x = b in place of x: no square roots on the critical path, one
+// division per column. N > 0 fixes the size at compile time so the loops unroll (the 6-DOF arm);
+// N = 0 takes it from `n_runtime`. Returns false when a pivot is <= 0 (M not positive definite);
+// a NaN pivot is not rejected, so a non-finite state propagates as NaN instead of throwing
+// (AnalyticPlant's contract, as with Eigen's LLT before).
+template <int N>
+bool ldlt_solve(const double* M, double* F, double* inv_d, double* x, int n_runtime) {
+  const int n = N > 0 ? N : n_runtime;
+  for (int j = 0; j < n; ++j) {
+    double pivot = M[j + j * n];
+    for (int k = 0; k < j; ++k) pivot -= F[j + k * n] * F[j + k * n] * F[k + k * n];
+    if (pivot <= 0.0) return false;
+    const double inv = 1.0 / pivot;
+    F[j + j * n] = pivot;
+    inv_d[j] = inv;
+    for (int i = j + 1; i < n; ++i) {
+      double a = M[i + j * n];
+      for (int k = 0; k < j; ++k) a -= F[i + k * n] * (F[j + k * n] * F[k + k * n]);
+      F[i + j * n] = a * inv;
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = b
+    double a = x[i];
+    for (int k = 0; k < i; ++k) a -= F[i + k * n] * x[k];
+    x[i] = a;
+  }
+  for (int i = n - 1; i >= 0; --i) {  // D Lᵀ x = y
+    double a = x[i] * inv_d[i];
+    for (int k = i + 1; k < n; ++k) a -= F[k + i * n] * x[k];
+    x[i] = a;
+  }
+  return true;
 }
 
 }  // namespace
@@ -158,7 +238,8 @@ ArmData::ArmData(const ArmModel& model) : n(model.dof()) {
   g = VectorXd::Zero(n);
   bias = VectorXd::Zero(n);
   ddq = VectorXd::Zero(n);
-  llt = Eigen::LLT<Eigen::MatrixXd>(n);
+  ldlt = Eigen::MatrixXd::Zero(n, n);
+  ldlt_inv_d = VectorXd::Zero(n);
   force.assign(un, Vector3d::Zero());
   moment.assign(un, Vector3d::Zero());
   plucker.assign(un, Vector3d::Zero());
@@ -177,9 +258,11 @@ void forward_kinematics(const ArmModel& model, ArmData& d, const Eigen::Ref<cons
   check_size(d, q.size(), "q");
   // Frame k+1 = frame k · Rot_z(θ) Trans_z(d) Trans_x(a) Rot_x(α): with X, Y, Z the axes of
   // frame k, x' = cθ X + sθ Y, y' = cα(−sθ X + cθ Y) + sα Z, z' = −sα(−sθ X + cθ Y) + cα Z,
-  // and the origin moves by a x' + d Z.
-  Matrix3d R_prev = Matrix3d::Identity();
-  Vector3d o_prev = Vector3d::Zero();
+  // and the origin moves by a x' + d Z. The previous frame stays in registers.
+  V3 X{1.0, 0.0, 0.0};
+  V3 Y{0.0, 1.0, 0.0};
+  V3 Z{0.0, 0.0, 1.0};
+  V3 o_prev{0.0, 0.0, 0.0};
   for (int k = 0; k < d.n; ++k) {
     const LinkParams& link = model.links[k];
     if (!(link.alpha == d.alpha_cached[k])) {
@@ -192,23 +275,38 @@ void forward_kinematics(const ArmModel& model, ArmData& d, const Eigen::Ref<cons
     const double theta = q[k] + link.theta_offset;
     const double ct = std::cos(theta);
     const double st = std::sin(theta);
-    const Vector3d X = R_prev.col(0);
-    const Vector3d Y = R_prev.col(1);
-    const Vector3d Z = R_prev.col(2);
-    d.joint_axis[k] = Z;
-    d.joint_origin[k] = o_prev;
-    d.plucker[k] = o_prev.cross(Z);
-    const Vector3d x_new = ct * X + st * Y;
-    const Vector3d y_tmp = ct * Y - st * X;
-    Matrix3d& R = d.rotation[k];
-    R.col(0) = x_new;
-    R.col(1) = ca * y_tmp + sa * Z;
-    R.col(2) = ca * Z - sa * y_tmp;
-    d.origin[k] = o_prev + link.a * x_new + link.d * Z;
-    d.com[k] = d.origin[k] + R * link.com;
-    d.inertia_world[k].noalias() = R * link.inertia * R.transpose();
-    R_prev = R;
-    o_prev = d.origin[k];
+    store(d.joint_axis[k], Z);
+    store(d.joint_origin[k], o_prev);
+    store(d.plucker[k], cross(o_prev, Z));
+    const V3 x_new = ct * X + st * Y;
+    const V3 y_tmp = ct * Y - st * X;
+    const V3 y_new = ca * y_tmp + sa * Z;
+    const V3 z_new = ca * Z - sa * y_tmp;
+    const V3 o = o_prev + link.a * x_new + link.d * Z;
+    const double R[3][3] = {{x_new.x, y_new.x, z_new.x}, {x_new.y, y_new.y, z_new.y}, {x_new.z, y_new.z, z_new.z}};
+    Matrix3d& Rk = d.rotation[k];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) Rk(i, j) = R[i][j];
+    store(d.origin[k], o);
+    const Vector3d& lc = link.com;
+    store(d.com[k], o + (lc[0] * x_new + lc[1] * y_new + lc[2] * z_new));
+    // R I Rᵀ is symmetric: T = R I, then the upper triangle of T Rᵀ, mirrored.
+    const Matrix3d& I = link.inertia;
+    double T[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) T[i][j] = R[i][0] * I(0, j) + R[i][1] * I(1, j) + R[i][2] * I(2, j);
+    Matrix3d& W = d.inertia_world[k];
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i; j < 3; ++j) {
+        const double w = T[i][0] * R[j][0] + T[i][1] * R[j][1] + T[i][2] * R[j][2];
+        W(i, j) = w;
+        W(j, i) = w;
+      }
+    }
+    X = x_new;
+    Y = y_new;
+    Z = z_new;
+    o_prev = o;
   }
 }
 
@@ -252,6 +350,17 @@ const VectorXd& coriolis_times(const ArmModel& model, ArmData& d, const Eigen::R
   return d.cv;
 }
 
+const VectorXd& inverse_dynamics_two_rate(const ArmModel& model, ArmData& d, const Eigen::Ref<const VectorXd>& q,
+                                          const Eigen::Ref<const VectorXd>& dq, const Eigen::Ref<const VectorXd>& v,
+                                          const Eigen::Ref<const VectorXd>& a) {
+  check_size(d, dq.size(), "dq");
+  check_size(d, v.size(), "v");
+  check_size(d, a.size(), "a");
+  forward_kinematics(model, d, q);
+  newton_euler<true, true, true, true>(model, d, dq.data(), v.data(), a.data(), d.tau);
+  return d.tau;
+}
+
 const VectorXd& gravity(const ArmModel& model, ArmData& d, const Eigen::Ref<const VectorXd>& q) {
   forward_kinematics(model, d, q);
   newton_euler<false, false, false, true>(model, d, nullptr, nullptr, nullptr, d.g);
@@ -265,12 +374,10 @@ const VectorXd& forward_dynamics(const ArmModel& model, ArmData& d, const Eigen:
   forward_kinematics(model, d, q);
   newton_euler<true, false, false, true>(model, d, dq.data(), nullptr, nullptr, d.bias);
   composite_rigid_body(model, d);
-  d.llt.compute(d.M);
-  if (d.llt.info() != Eigen::Success) {
-    throw std::runtime_error("forward_dynamics: the mass matrix is not positive definite");
-  }
   d.ddq = tau - d.bias;
-  d.llt.solveInPlace(d.ddq);
+  const bool ok = d.n == 6 ? ldlt_solve<6>(d.M.data(), d.ldlt.data(), d.ldlt_inv_d.data(), d.ddq.data(), 6)
+                           : ldlt_solve<0>(d.M.data(), d.ldlt.data(), d.ldlt_inv_d.data(), d.ddq.data(), d.n);
+  if (!ok) throw std::runtime_error("forward_dynamics: the mass matrix is not positive definite");
   return d.ddq;
 }
 

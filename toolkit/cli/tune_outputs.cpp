@@ -146,7 +146,8 @@ nlohmann::json tune_record(const Experiment& x, const TuningConfig& t, const Tun
 
 std::string plot_convergence(const std::string& out_dir, const std::vector<SchemeRun>& runs) {
   std::ostringstream os;
-  os << "set datafile separator ','\nset logscale y\nset grid\nset xlabel 'iteration'\nset ylabel 'best cost J'\n"
+  // linear y: the best-so-far curve spans well under a decade once the first iteration is done
+  os << "set datafile separator ','\nset grid\nset xlabel 'iteration'\nset ylabel 'best cost J so far'\n"
      << "set title 'Convergence (best cost so far)'\nset key top right\nplot ";
   const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"};
   for (std::size_t k = 0; k < runs.size(); ++k)

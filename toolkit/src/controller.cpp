@@ -181,17 +181,17 @@ ControllerSpec read_controller(const ConfigNode& node, const std::string& law, i
 
 namespace {
 
-// The nominal-model part shared by the sliding-mode laws:
-//   tau = M0 a + C0(q,dq) dq_r + G0 = RNEA0(q, dq, a) − C0(q,dq) s,  since dq_r = dq − s,
-// so one RNEA and one C·v product replace CRBA, C·v and G (SPEC §4 τ_eq + τ_sw).
+// The nominal-model part shared by the sliding-mode laws (SPEC §4 τ_eq + τ_sw):
+//   tau = M0(q) a + C0(q,dq) dq_r + G0(q),  dq_r = dq − s,  a = q̈_r − (reaching terms),
+// in one two-rate Newton–Euler pass (one forward kinematics, no CRBA, no C matrix).
 class NominalModel {
  public:
-  explicit NominalModel(const ArmModel& m) : model_(m), data_(model_) {}
+  explicit NominalModel(const ArmModel& m) : model_(m), data_(model_), dq_r_(Eigen::VectorXd::Zero(m.dof())) {}
   void torque(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq,
               const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& s,
               Eigen::Ref<Eigen::VectorXd> tau) {
-    tau = inverse_dynamics(model_, data_, q, dq, a);
-    tau -= coriolis_times(model_, data_, q, dq, s);
+    dq_r_ = dq - s;
+    tau = inverse_dynamics_two_rate(model_, data_, q, dq, dq_r_, a);
   }
   const Eigen::VectorXd& rnea(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq,
                               const Eigen::Ref<const Eigen::VectorXd>& a) {
@@ -201,6 +201,7 @@ class NominalModel {
  private:
   ArmModel model_;
   ArmData data_;
+  Eigen::VectorXd dq_r_;  // virtual reference rate dq − s, rad/s (n)
 };
 
 // The fractional settings with the surface's order: spec.mu is the parameter that is validated,
@@ -297,8 +298,9 @@ class RbfIitsmc final : public Controller {
     ed_ = dq - dq_d;
     const Eigen::Index n = e_.size();
     for (Eigen::Index i = 0; i < n; ++i) {
-      u_[i] = phi_delta(e_[i], spec_.alpha, spec_.delta);
-      du_[i] = phi_delta_derivative(e_[i], spec_.alpha, spec_.delta) * ed_[i];
+      double slope = 0.0;
+      phi_delta_with_derivative(e_[i], spec_.alpha, spec_.delta, u_[i], slope);
+      du_[i] = slope * ed_[i];
     }
     fractional_->step(u_, du_);
     const Eigen::VectorXd& y = fractional_->value();

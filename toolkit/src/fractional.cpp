@@ -159,19 +159,34 @@ void SectionCascadeIntegral::reset() {
 
 void SectionCascadeIntegral::step(const Eigen::Ref<const Eigen::VectorXd>& u,
                                   const Eigen::Ref<const Eigen::VectorXd>& du) {
-  signal_ = u;
-  signal_rate_ = du;
+  // Raw loops over the (independent) channels of each section: the per-tick cost of SPEC §3's
+  // cascade, without the dynamic-size Eigen column expressions' overhead (n = 6 is short).
+  const Eigen::Index n = signal_.size();
+  double* sig = signal_.data();
+  double* rate = signal_rate_.data();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    sig[j] = u[j];
+    rate[j] = du[j];
+  }
   const bool advance = samples_ > 0;  // the first sample is t = 0: zero state, no advance
   for (std::size_t i = 0; i < sections_.size(); ++i) {
     const FirstOrderSection& s = sections_[i];
     const Eigen::Index col = static_cast<Eigen::Index>(i);
-    auto x = state_.col(col);
-    auto prev = prev_input_.col(col);
-    if (advance) x = decay_[col] * x + gain_prev_[col] * prev + gain_now_[col] * signal_;
-    prev = signal_;
-    // ẏ = c (−p x + u) + d u̇, then y = c x + d u (ẏ first: it needs the section's input u).
-    signal_rate_ = s.c * (signal_ - s.pole * x) + s.d * signal_rate_;
-    signal_ = s.c * x + s.d * signal_;
+    double* x = state_.col(col).data();
+    double* prev = prev_input_.col(col).data();
+    const double decay = decay_[col], g_prev = gain_prev_[col], g_now = gain_now_[col];
+    const double c = s.c, d = s.d, pole = s.pole;
+    if (advance) {
+      for (Eigen::Index j = 0; j < n; ++j) x[j] = decay * x[j] + g_prev * prev[j] + g_now * sig[j];
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double in = sig[j];
+      const double xj = x[j];
+      prev[j] = in;
+      // ẏ = c (−p x + u) + d u̇, then y = c x + d u (ẏ first: it needs the section's input u).
+      rate[j] = c * (in - pole * xj) + d * rate[j];
+      sig[j] = c * xj + d * in;
+    }
   }
   value_ = gain_ * signal_;
   derivative_ = gain_ * signal_rate_;

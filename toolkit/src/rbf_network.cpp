@@ -9,6 +9,18 @@ namespace armtune {
 
 namespace {
 std::string num(double v) { return std::to_string(v); }
+
+// out_j = Σ_i W_ij h_i = (Wᵀ h)_j; W m × n, h (m), out (n).
+void weighted_sum(const Eigen::MatrixXd& W, const Eigen::VectorXd& h, Eigen::VectorXd& out) {
+  const Eigen::Index m = h.size();
+  const double* hv = h.data();
+  for (Eigen::Index j = 0; j < W.cols(); ++j) {
+    const double* w = W.col(j).data();
+    double y = 0.0;
+    for (Eigen::Index i = 0; i < m; ++i) y += w[i] * hv[i];
+    out[j] = y;
+  }
+}
 }  // namespace
 
 RbfNetwork::RbfNetwork(const RbfSettings& settings, int n, double period) : period_(period) {
@@ -88,19 +100,36 @@ void RbfNetwork::reset() {
   output_.setZero();
 }
 
+// The per-tick loops are written out on raw columns: with m ≈ 7 and n = 6 Eigen's dynamic-size
+// matrix–vector product and column expressions cost more in dispatch than in arithmetic.
 void RbfNetwork::compute_hidden(const Eigen::Ref<const Eigen::VectorXd>& s) {
-  for (Eigen::Index i = 0; i < hidden_.size(); ++i)
-    hidden_[i] = std::exp(-(centres_.col(i) - s).squaredNorm() * inv_two_b2_[i]);
+  const Eigen::Index n = centres_.rows();
+  const double* sv = s.data();
+  for (Eigen::Index i = 0; i < hidden_.size(); ++i) {
+    const double* c = centres_.col(i).data();
+    double d2 = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double diff = c[k] - sv[k];
+      d2 += diff * diff;
+    }
+    hidden_[i] = std::exp(-d2 * inv_two_b2_[i]);
+  }
 }
 
 void RbfNetwork::apply_law(const Eigen::Ref<const Eigen::VectorXd>& s) {
-  for (Eigen::Index j = 0; j < weights_.cols(); ++j)
-    weights_.col(j) = decay_[j] * weights_.col(j) + (drive_[j] * s[j]) * hidden_;
+  // ŵ_j ← e^{−γ_j σ T} ŵ_j + drive_j s_j h (SPEC §4, exact under the held h and s)
+  const Eigen::Index m = hidden_.size();
+  const double* h = hidden_.data();
+  for (Eigen::Index j = 0; j < weights_.cols(); ++j) {
+    double* w = weights_.col(j).data();
+    const double decay = decay_[j], push = drive_[j] * s[j];
+    for (Eigen::Index i = 0; i < m; ++i) w[i] = decay * w[i] + push * h[i];
+  }
 }
 
 const Eigen::VectorXd& RbfNetwork::evaluate(const Eigen::Ref<const Eigen::VectorXd>& s) {
   compute_hidden(s);
-  output_.noalias() = weights_.transpose() * hidden_;
+  weighted_sum(weights_, hidden_, output_);
   return output_;
 }
 
@@ -111,7 +140,7 @@ void RbfNetwork::adapt(const Eigen::Ref<const Eigen::VectorXd>& s) {
 
 const Eigen::VectorXd& RbfNetwork::evaluate_and_adapt(const Eigen::Ref<const Eigen::VectorXd>& s) {
   compute_hidden(s);
-  output_.noalias() = weights_.transpose() * hidden_;
+  weighted_sum(weights_, hidden_, output_);
   apply_law(s);
   return output_;
 }

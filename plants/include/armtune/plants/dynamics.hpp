@@ -55,7 +55,8 @@ struct ArmData {
   Eigen::VectorXd g;     // gravity, N·m (n)
   Eigen::VectorXd bias;  // forward_dynamics: C(q,dq) dq + G(q), N·m (n)
   Eigen::VectorXd ddq;   // forward_dynamics, rad/s² (n)
-  Eigen::LLT<Eigen::MatrixXd> llt;  // forward_dynamics: Cholesky factor of M
+  Eigen::MatrixXd ldlt;  // forward_dynamics: M = L D Lᵀ, L (unit lower) below the diagonal, D on it
+                         // (n×n); the strict upper triangle is not written
 
   // --- Temporaries ---
   std::vector<Eigen::Vector3d> force;   // Newton–Euler: net force on link k, N
@@ -65,6 +66,7 @@ struct ArmData {
   std::vector<Eigen::Vector3d> comp_first;    // CRBA: subtree k's first moment Σ m c, kg·m
   std::vector<double> comp_mass;              // CRBA: subtree k's mass, kg
   std::vector<double> cos_alpha, sin_alpha, alpha_cached;  // cached DH twist trigonometry
+  Eigen::VectorXd ldlt_inv_d;  // forward_dynamics: 1 / D_kk (n)
   Eigen::VectorXd unit;  // coriolis_matrix: unit rate vector (n)
   Eigen::VectorXd zero;  // zeros (n)
 };
@@ -100,12 +102,25 @@ const Eigen::VectorXd& coriolis_times(const ArmModel& model, ArmData& data,
                                       const Eigen::Ref<const Eigen::VectorXd>& dq,
                                       const Eigen::Ref<const Eigen::VectorXd>& v);
 
+// The two-rate (Slotine–Li) inverse dynamics in one Newton–Euler pass:
+//   tau = M(q) a + C(q,dq) v + G(q)   (armature ⊙ a included), N·m (n),
+// with C the Christoffel matrix of coriolis_matrix (so C(q,dq) v is coriolis_times' product).
+// With v = dq it is inverse_dynamics(q, dq, a); with a = 0 and zero gravity it is
+// coriolis_times(q, dq, v). Used by the sliding-mode laws for τ_eq = M0 q̈_r + C0 q̇_r + G0
+// (SPEC §4). q rad (n), dq rad/s (n), v rad/s (n), a rad/s² (n). -> data.tau
+const Eigen::VectorXd& inverse_dynamics_two_rate(const ArmModel& model, ArmData& data,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& dq,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& v,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& a);
+
 // Gravity torque G(q) = ∂U/∂q, N·m (n), from model.gravity. q rad (n). -> data.g
 const Eigen::VectorXd& gravity(const ArmModel& model, ArmData& data,
                                const Eigen::Ref<const Eigen::VectorXd>& q);
 
 // Forward dynamics ddq = M(q)⁻¹ (tau − C(q,dq) dq − G(q)), rad/s² (n), by one RNEA (bias), CRBA
-// and a Cholesky factorisation kept in data.llt. q rad (n), dq rad/s (n), tau N·m (n).
+// (both on one forward-kinematics pass) and an LDLᵀ factorisation kept in data.ldlt (unrolled
+// for n = 6). q rad (n), dq rad/s (n), tau N·m (n).
 // Also leaves data.M and data.bias. Throws std::runtime_error if M is not positive definite.
 // -> data.ddq
 const Eigen::VectorXd& forward_dynamics(const ArmModel& model, ArmData& data,

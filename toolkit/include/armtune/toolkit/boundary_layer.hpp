@@ -44,6 +44,22 @@ inline double phi_delta_derivative(double x, double alpha, double delta) {
   return alpha * std::pow(ax, alpha - 1.0);
 }
 
+// phi_delta(x) and phi_delta_derivative(x) together from one |x|^alpha (one pow instead of two:
+// the surface's per-tick cost, SPEC §3). value: phi_delta(x, alpha, delta); slope:
+// phi_delta_derivative(x, alpha, delta), the outer branch as alpha |x|^alpha / |x| (equal to
+// alpha |x|^(alpha-1) to rounding). Arguments as phi_delta.
+inline void phi_delta_with_derivative(double x, double alpha, double delta, double& value, double& slope) {
+  const double ax = std::abs(x);
+  if (ax == 0.0) {
+    value = 0.0;
+    slope = 0.0;
+    return;
+  }
+  const double p = std::pow(ax, alpha);
+  value = p * sat(x / delta);
+  slope = ax <= delta ? (1.0 + alpha) * p / delta : alpha * p / ax;
+}
+
 // Element-wise versions: x and out have the same size n (out may alias x). No allocation.
 // out_i = sat(x_i / width); width > 0 (e.g. the reaching-law layer Phi of SPEC §4).
 void sat(const Eigen::Ref<const Eigen::VectorXd>& x, double width, Eigen::Ref<Eigen::VectorXd> out);
