@@ -13,26 +13,10 @@
 
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/analysis/study_summary.hpp"
+#include "cli_helpers.hpp"
 
 namespace armtune {
 namespace {
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string l; std::getline(ss, l);) out.push_back(l);
-  return out;
-}
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = line.find(',', start);
-    out.push_back(line.substr(start, c == std::string::npos ? std::string::npos : c - start));
-    if (c == std::string::npos) return out;
-    start = c + 1;
-  }
-}
 
 StudySample sample(const std::string& name, const std::vector<double>& costs, const std::vector<double>& mae = {}) {
   StudySample s{name, {}};
@@ -104,12 +88,12 @@ TEST(AnalysisStudySummary, TiesSwitchToTheCorrectedNormalTest) {
 
 TEST(AnalysisStudySummary, CsvColumnsAndEmptyComparisonFields) {
   const std::string csv = study_summary_csv(summarize_study({sample("aspso", {3, 1, 2}), sample("pso", {4, 6, 5})}));
-  const std::vector<std::string> l = lines(csv);
+  const std::vector<std::string> l = test::lines(csv);
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[0],
             "optimizer,runs,best,median,mean,std,q1,q3,iqr,worst,mae1_mean,mae1_std,evaluations_mean,wall_mean,"
             "p_value,p_method,a12");
-  const std::vector<std::string> a = fields(l[1]), p = fields(l[2]);
+  const std::vector<std::string> a = test::split_csv(l[1]), p = test::split_csv(l[2]);
   ASSERT_EQ(a.size(), 17u);
   ASSERT_EQ(p.size(), 17u);
   EXPECT_EQ(a[0], "aspso");
@@ -123,7 +107,7 @@ TEST(AnalysisStudySummary, CsvColumnsAndEmptyComparisonFields) {
   // Without the reference nothing is compared.
   const std::vector<StudyRow> none = summarize_study({sample("pso", {4, 6, 5})});
   EXPECT_FALSE(none[0].compared);
-  EXPECT_EQ(fields(lines(study_summary_csv(none))[1])[15], "");
+  EXPECT_EQ(test::split_csv(test::lines(study_summary_csv(none))[1])[15], "");
   // The markdown states the direction of A12 and which method was used.
   const std::string md = study_summary_markdown(summarize_study({sample("aspso", {3, 1, 2}), sample("pso", {4, 6, 5})}),
                                                 "aspso", "ctx");
@@ -169,7 +153,7 @@ TEST(AnalysisStudySummary, WeightSweepMeansMaxChatterAndRelativeChange) {
   EXPECT_DOUBLE_EQ(rows[0].best_cost_mean, 11.0);
   EXPECT_EQ(rows[0].chatter_mean, (std::vector<double>{5.0, 3.5, 1.0}));
   EXPECT_TRUE(std::isnan(rows[1].mae1_std));  // one run
-  const std::vector<std::string> l = lines(weight_sweep_csv(rows));
+  const std::vector<std::string> l = test::lines(weight_sweep_csv(rows));
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[0],
             "case,weight,factor,w_ss,w_tv,w_os,w_ts,runs,best_J_mean,mae1_mean,mae1_std,chatter_max_mean,"

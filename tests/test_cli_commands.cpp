@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "arm_fixtures.hpp"
+#include "cli_helpers.hpp"
 #include "armtune/plants/arm_loader.hpp"
 #include "armtune/plants/dynamics.hpp"
 
@@ -30,71 +31,20 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::string kSource = ARMTUNE_SOURCE_DIR;
-const std::string kCli = ARMTUNE_CLI;
 const std::string kDefault = kSource + "/configs/default.toml";
 const std::string kArm = kSource + "/configs/arms/ur3.toml";
 // 2.5 s on the analytic plant, steady state from 1 s.
 const std::string kShort = " --plant analytic --set scenario.horizon=2.5 --set metrics.t_ss=1";
 
 // One scratch directory for the whole program, removed at the end.
-class Scratch : public ::testing::Environment {
- public:
-  static fs::path dir() { return fs::temp_directory_path() / ("armtune_ctl_cli_" + std::to_string(::getpid())); }
-  void SetUp() override { fs::create_directories(dir()); }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir(), ec);
-  }
-};
-[[maybe_unused]] const auto* const kScratch = ::testing::AddGlobalTestEnvironment(new Scratch);
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct Output {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs `armtune <args>` in the scratch directory, capturing stdout, stderr and the exit code.
-Output run(const std::string& args, const std::string& tag) {
-  const fs::path out = Scratch::dir() / (tag + ".stdout"), err = Scratch::dir() / (tag + ".stderr");
-  const std::string cmd = "cd '" + Scratch::dir().string() + "' && '" + kCli + "' " + args + " >'" + out.string() +
-                          "' 2>'" + err.string() + "' </dev/null";
-  const int status = std::system(cmd.c_str());
-  Output o;
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = read_text(out);
-  o.err = read_text(err);
-  return o;
-}
-
-std::vector<std::string> split(const std::string& line, char sep = ',') {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  for (std::string item; std::getline(ss, item, sep);) out.push_back(item);
-  return out;
-}
-
-std::vector<std::string> lines_of(const fs::path& p) {
-  std::vector<std::string> out;
-  std::ifstream in(p);
-  for (std::string l; std::getline(in, l);)
-    if (!l.empty()) out.push_back(l);
-  return out;
-}
-
-json read_json(const fs::path& p) { return json::parse(read_text(p)); }
+[[maybe_unused]] const auto* const kScratch = test::add_scratch_dir("armtune_ctl_cli_");
 
 // ============================================================================ dynamics
 
 TEST(CliDynamics, JsonHasTheModelAndEqualsTheDynamicsComputedHere) {
   const std::string q = "0.1,-0.5,0.3,0.2,-0.1,0.4", dq = "0.5,-0.2,0.1,0.3,-0.4,0.2", ddq = "1,0.5,-0.5,2,-1,0.3";
-  const Output o = run("dynamics --arm '" + kArm + "' --q " + q + " --dq " + dq + " --ddq " + ddq + " --json", "dyn");
+  const test::CliOutput o =
+      test::run_cli("dynamics --arm '" + kArm + "' --q " + q + " --dq " + dq + " --ddq " + ddq + " --json", "dyn");
   ASSERT_EQ(o.code, 0) << o.err;
   const json j = json::parse(o.out);
   for (const char* key : {"model", "q", "dq", "M", "c", "g", "tau"}) ASSERT_TRUE(j.contains(key)) << key;
@@ -156,14 +106,14 @@ TEST(CliDynamics, JsonHasTheModelAndEqualsTheDynamicsComputedHere) {
 }
 
 TEST(CliDynamics, BadInputExitsWithCode2) {
-  Output o = run("dynamics --arm '" + kArm + "' --q 0.1,0.2 --json", "dyn_short_q");
+  test::CliOutput o = test::run_cli("dynamics --arm '" + kArm + "' --q 0.1,0.2 --json", "dyn_short_q");
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.err.find("--q"), std::string::npos) << o.err;
   EXPECT_TRUE(o.out.empty()) << o.out;
-  o = run("dynamics --arm '" + kArm + "' --q 0,0,0,0,0,0 --set 'link=3' --json", "dyn_bad_set");
+  o = test::run_cli("dynamics --arm '" + kArm + "' --q 0,0,0,0,0,0 --set 'link=3' --json", "dyn_bad_set");
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.err.find("link"), std::string::npos) << o.err;
-  o = run("dynamics --arm '" + kArm + "' --q 0,0,0,0,0,0 --set 'gravity=[0.0, 0.0]'", "dyn_bad_gravity");
+  o = test::run_cli("dynamics --arm '" + kArm + "' --q 0,0,0,0,0,0 --set 'gravity=[0.0, 0.0]'", "dyn_bad_gravity");
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.err.find("gravity"), std::string::npos) << o.err;
 }
@@ -186,10 +136,10 @@ TEST(CliErrors, BadSetExitsWithCode2NamingTheKeyAndWritesNothing) {
   int i = 0;
   for (const Case& c : cases) {
     SCOPED_TRACE(c.command + " --set " + c.set);
-    const fs::path out = Scratch::dir() / ("bad_out_" + std::to_string(i));
-    const Output o = run(c.command + " --config '" + kDefault + "'" + kShort + " --set '" + c.set + "' --out '" +
-                             out.string() + "'",
-                         "bad_set_" + std::to_string(i));
+    const fs::path out = test::scratch_dir() / ("bad_out_" + std::to_string(i));
+    const test::CliOutput o = test::run_cli(
+        c.command + " --config '" + kDefault + "'" + kShort + " --set '" + c.set + "' --out '" + out.string() + "'",
+        "bad_set_" + std::to_string(i));
     ++i;
     EXPECT_EQ(o.code, 2) << o.err;
     EXPECT_NE(o.err.find(c.key), std::string::npos) << o.err;
@@ -197,7 +147,7 @@ TEST(CliErrors, BadSetExitsWithCode2NamingTheKeyAndWritesNothing) {
     EXPECT_FALSE(fs::exists(out)) << out;
   }
   // an unknown command-line option is a usage error, also code 2
-  const Output o = run("simulate --config '" + kDefault + "' --no-such-option", "bad_option");
+  const test::CliOutput o = test::run_cli("simulate --config '" + kDefault + "' --no-such-option", "bad_option");
   EXPECT_EQ(o.code, 2);
 }
 
@@ -254,21 +204,22 @@ void expect_record(const json& rec, const std::string& what) {
 }
 
 TEST(CliSimulate, WritesTheTimeSeriesAndTheRecord) {
-  const fs::path out = Scratch::dir() / "sim";
-  const Output o = run("simulate --config '" + kDefault + "'" + kShort + " --out '" + out.string() + "'", "sim");
+  const fs::path out = test::scratch_dir() / "sim";
+  const test::CliOutput o =
+      test::run_cli("simulate --config '" + kDefault + "'" + kShort + " --out '" + out.string() + "'", "sim");
   ASSERT_EQ(o.code, 0) << o.err << o.out;
-  const std::vector<std::string> lines = lines_of(out / "timeseries.csv");
+  const std::vector<std::string> lines = test::nonempty_lines(out / "timeseries.csv");
   ASSERT_FALSE(lines.empty());
-  EXPECT_EQ(split(lines[0]), expected_header());
+  EXPECT_EQ(test::split_csv(lines[0]), expected_header());
   EXPECT_EQ(lines[0], "t,q1,q2,q3,q4,q5,q6,dq1,dq2,dq3,dq4,dq5,dq6,qref1,qref2,qref3,qref4,qref5,qref6,"
                       "e1,e2,e3,e4,e5,e6,tau1,tau2,tau3,tau4,tau5,tau6,s1,s2,s3,s4,s5,s6");
-  const json rec = read_json(out / "record.json");
+  const json rec = test::read_json(out / "record.json");
   const int decimation = rec["config"]["output"]["decimation"].get<int>();
   // 2.5 s of 1e-4 s ticks, every decimation-th kept
   EXPECT_EQ(lines.size() - 1, static_cast<std::size_t>(25000 / decimation));
   double max_e = 0.0;
   for (std::size_t r = 1; r < lines.size(); ++r) {
-    const std::vector<std::string> f = split(lines[r]);
+    const std::vector<std::string> f = test::split_csv(lines[r]);
     ASSERT_EQ(f.size(), 37u) << "row " << r;
     std::vector<double> v;
     for (const std::string& s : f) v.push_back(std::stod(s));
@@ -293,16 +244,16 @@ TEST(CliSimulate, WritesTheTimeSeriesAndTheRecord) {
 }
 
 TEST(CliSimulate, ParamsFileChangesTheRecordedParameters) {
-  const fs::path p = Scratch::dir() / "best_params.toml";
+  const fs::path p = test::scratch_dir() / "best_params.toml";
   std::ofstream(p) << "law = \"rbf-iitsmc\"\nkp = 25.0\nki = 35.0\nmu = 0.6\n"
                       "eta = [40.0, 40.0, 40.0, 120.0, 120.0, 600.0]\ngamma = 20.0\n"
                       "[meta]\noptimizer = \"aspso\"\n";
-  const fs::path out = Scratch::dir() / "sim_params";
-  const Output o = run("simulate --config '" + kDefault + "'" + kShort + " --params '" + p.string() + "' --out '" +
-                           out.string() + "'",
-                       "sim_params");
+  const fs::path out = test::scratch_dir() / "sim_params";
+  const test::CliOutput o = test::run_cli(
+      "simulate --config '" + kDefault + "'" + kShort + " --params '" + p.string() + "' --out '" + out.string() + "'",
+      "sim_params");
   ASSERT_EQ(o.code, 0) << o.err << o.out;
-  const json rec = read_json(out / "record.json");
+  const json rec = test::read_json(out / "record.json");
   expect_record(rec, "simulate --params");
   const json& par = rec["parameters"];
   for (int i = 0; i < 6; ++i) {
@@ -315,19 +266,20 @@ TEST(CliSimulate, ParamsFileChangesTheRecordedParameters) {
   EXPECT_DOUBLE_EQ(par["mu"].get<double>(), 0.6);
   EXPECT_NE(rec["params_file"].get<std::string>().find("best_params.toml"), std::string::npos);
   // The parameters reached the controller: the run differs from the hand-set one.
-  const fs::path base = Scratch::dir() / "sim_base";
-  const Output b = run("simulate --config '" + kDefault + "'" + kShort + " --out '" + base.string() + "'", "sim_base");
+  const fs::path base = test::scratch_dir() / "sim_base";
+  const test::CliOutput b =
+      test::run_cli("simulate --config '" + kDefault + "'" + kShort + " --out '" + base.string() + "'", "sim_base");
   ASSERT_EQ(b.code, 0) << b.err;
-  const json rb = read_json(base / "record.json");
+  const json rb = test::read_json(base / "record.json");
   EXPECT_NE(rb["cost"]["J"].get<double>(), rec["cost"]["J"].get<double>());
 
   // A params file with a bad value: code 2, the params file named, nothing written.
-  const fs::path bad = Scratch::dir() / "bad_params.toml";
+  const fs::path bad = test::scratch_dir() / "bad_params.toml";
   std::ofstream(bad) << "law = \"rbf-iitsmc\"\nmu = 1.5\n";
-  const fs::path bad_out = Scratch::dir() / "sim_bad_params";
-  const Output e = run("simulate --config '" + kDefault + "'" + kShort + " --params '" + bad.string() + "' --out '" +
-                           bad_out.string() + "'",
-                       "sim_bad_params");
+  const fs::path bad_out = test::scratch_dir() / "sim_bad_params";
+  const test::CliOutput e = test::run_cli("simulate --config '" + kDefault + "'" + kShort + " --params '" +
+                                              bad.string() + "' --out '" + bad_out.string() + "'",
+                                          "sim_bad_params");
   EXPECT_EQ(e.code, 2);
   EXPECT_NE(e.err.find(bad.string()), std::string::npos) << e.err;
   EXPECT_NE(e.err.find("mu"), std::string::npos) << e.err;
@@ -337,28 +289,28 @@ TEST(CliSimulate, ParamsFileChangesTheRecordedParameters) {
 // ============================================================================ compare
 
 TEST(CliCompare, WritesTheTableAndOneRecordPerScheme) {
-  const fs::path p = Scratch::dir() / "tuned_params.toml";
+  const fs::path p = test::scratch_dir() / "tuned_params.toml";
   std::ofstream(p) << "law = \"rbf-iitsmc\"\nkp = 30.0\n";
-  const fs::path out = Scratch::dir() / "cmp";
-  const Output o = run("compare --config '" + kDefault + "'" + kShort + " --threads 2 --params '" + p.string() +
-                           "' --out '" + out.string() + "'",
-                       "cmp");
+  const fs::path out = test::scratch_dir() / "cmp";
+  const test::CliOutput o = test::run_cli("compare --config '" + kDefault + "'" + kShort + " --threads 2 --params '" +
+                                              p.string() + "' --out '" + out.string() + "'",
+                                          "cmp");
   ASSERT_EQ(o.code, 0) << o.err << o.out;
-  const std::vector<std::string> lines = lines_of(out / "compare.csv");
+  const std::vector<std::string> lines = test::nonempty_lines(out / "compare.csv");
   ASSERT_FALSE(lines.empty());
   EXPECT_EQ(lines[0], "scheme,joint,mae_ss,chatter_pp,recovery_time");
   const std::vector<std::string> schemes = {"itsmc", "st-itsmc", "rbf-iitsmc", "tuned"};
   ASSERT_EQ(lines.size(), 1 + schemes.size() * 6);
   std::set<std::string> seen;
   for (std::size_t r = 1; r < lines.size(); ++r) {
-    const std::vector<std::string> f = split(lines[r]);
+    const std::vector<std::string> f = test::split_csv(lines[r]);
     ASSERT_EQ(f.size(), 5u) << lines[r];
     seen.insert(f[0]);
     const int joint = std::stoi(f[1]);
     ASSERT_GE(joint, 1);
     ASSERT_LE(joint, 6);
     // the table's numbers are the scheme's record's
-    const json rec = read_json(out / f[0] / "record.json");
+    const json rec = test::read_json(out / f[0] / "record.json");
     const json& m = rec["metrics"]["per_joint"][joint - 1];
     EXPECT_NEAR(std::stod(f[2]), m["mae_ss"].get<double>(), 1e-8 * m["mae_ss"].get<double>()) << lines[r];
     EXPECT_NEAR(std::stod(f[3]), m["chatter_pp"].get<double>(), 1e-8 * m["chatter_pp"].get<double>() + 1e-300)
@@ -370,16 +322,16 @@ TEST(CliCompare, WritesTheTableAndOneRecordPerScheme) {
     SCOPED_TRACE(s);
     ASSERT_TRUE(fs::exists(out / s / "record.json"));
     ASSERT_TRUE(fs::exists(out / s / "timeseries.csv"));
-    const json rec = read_json(out / s / "record.json");
+    const json rec = test::read_json(out / s / "record.json");
     EXPECT_EQ(rec["scheme"], s);
     expect_record(rec, "compare " + s);
   }
-  EXPECT_EQ(read_json(out / "itsmc" / "record.json")["controller"], "itsmc");
-  EXPECT_EQ(read_json(out / "st-itsmc" / "record.json")["controller"], "st-itsmc");
-  EXPECT_EQ(read_json(out / "tuned" / "record.json")["controller"], "rbf-iitsmc");
+  EXPECT_EQ(test::read_json(out / "itsmc" / "record.json")["controller"], "itsmc");
+  EXPECT_EQ(test::read_json(out / "st-itsmc" / "record.json")["controller"], "st-itsmc");
+  EXPECT_EQ(test::read_json(out / "tuned" / "record.json")["controller"], "rbf-iitsmc");
   // the tuned scheme ran with its parameters: its record's config holds them
-  EXPECT_DOUBLE_EQ(read_json(out / "tuned" / "record.json")["config"]["controllers"]["rbf-iitsmc"]["kp"].get<double>(),
-                   30.0);
+  EXPECT_DOUBLE_EQ(
+      test::read_json(out / "tuned" / "record.json")["config"]["controllers"]["rbf-iitsmc"]["kp"].get<double>(), 30.0);
   EXPECT_TRUE(fs::exists(out / "compare.md"));
 }
 

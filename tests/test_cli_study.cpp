@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "armtune/analysis/study_summary.hpp"
+#include "cli_helpers.hpp"
 
 namespace armtune {
 namespace {
@@ -29,76 +30,26 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::string kSource = ARMTUNE_SOURCE_DIR;
-const std::string kCli = ARMTUNE_CLI;
 const std::string kQuick = kSource + "/configs/study-quick.toml";
 const std::string kTinyScenario =
     " --config '" + kQuick +
     "' --set tuning.aspso.swarm_size=4 --set tuning.pso.swarm_size=4 --set scenario.horizon=0.5 --set metrics.t_ss=0.2";
 const std::string kTiny = kTinyScenario + " --budget 8";
 
-class Scratch : public ::testing::Environment {
- public:
-  static fs::path dir() { return fs::temp_directory_path() / ("armtune_st_cli_" + std::to_string(::getpid())); }
-  void SetUp() override { fs::create_directories(dir()); }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir(), ec);
-  }
-};
-[[maybe_unused]] const auto* const kScratch = ::testing::AddGlobalTestEnvironment(new Scratch);
+[[maybe_unused]] const auto* const kScratch = test::add_scratch_dir("armtune_st_cli_");
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-json read_json(const fs::path& p) { return json::parse(read_text(p)); }
-
-struct Output {
-  int code = -1;
-  std::string out, err;
-};
-Output run(const std::string& args, const std::string& tag) {
-  const fs::path out = Scratch::dir() / (tag + ".stdout"), err = Scratch::dir() / (tag + ".stderr");
-  const std::string cmd = "cd '" + Scratch::dir().string() + "' && '" + kCli + "' " + args + " >'" + out.string() +
-                          "' 2>'" + err.string() + "' </dev/null";
-  const int status = std::system(cmd.c_str());
-  Output o;
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = read_text(out);
-  o.err = read_text(err);
-  return o;
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string l; std::getline(ss, l);) out.push_back(l);
-  return out;
-}
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = line.find(',', start);
-    out.push_back(line.substr(start, c == std::string::npos ? std::string::npos : c - start));
-    if (c == std::string::npos) return out;
-    start = c + 1;
-  }
-}
 // Every file under `dir` with its contents.
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> m;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) m[e.path().string()] = read_text(e.path());
+    if (e.is_regular_file()) m[e.path().string()] = test::read_text(e.path());
   return m;
 }
 
 TEST(CliStudy, RunsResumesAndRefusesOtherSettings) {
-  const fs::path d = Scratch::dir() / "study";
+  const fs::path d = test::scratch_dir() / "study";
   const std::string cmd = "study" + kTiny + " --optimizers aspso,pso --runs 2 --threads 2 --out '" + d.string() + "'";
-  const Output first = run(cmd, "study1");
+  const test::CliOutput first = test::run_cli(cmd, "study1");
   ASSERT_EQ(first.code, 0) << first.err;
   for (const char* f : {"study.json", "summary.csv", "summary.md"}) EXPECT_TRUE(fs::exists(d / f)) << f;
   for (const char* o : {"aspso", "pso"})
@@ -106,13 +57,13 @@ TEST(CliStudy, RunsResumesAndRefusesOtherSettings) {
       for (const char* f : {"record.json", "convergence.csv", "best_params.toml"})
         EXPECT_TRUE(fs::exists(d / "runs" / o / r / f)) << o << "/" << r << "/" << f;
 
-  const std::string csv = read_text(d / "summary.csv");
-  const std::vector<std::string> l = lines(csv);
+  const std::string csv = test::read_text(d / "summary.csv");
+  const std::vector<std::string> l = test::lines(csv);
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[0],
             "optimizer,runs,best,median,mean,std,q1,q3,iqr,worst,mae1_mean,mae1_std,evaluations_mean,wall_mean,"
             "p_value,p_method,a12");
-  const std::vector<std::string> a = split(l[1]), p = split(l[2]);
+  const std::vector<std::string> a = test::split_csv(l[1]), p = test::split_csv(l[2]);
   ASSERT_EQ(a.size(), 17u);
   ASSERT_EQ(p.size(), 17u);
   EXPECT_EQ(a[0], "aspso");
@@ -126,8 +77,8 @@ TEST(CliStudy, RunsResumesAndRefusesOtherSettings) {
 
   // Seeds: run r has the seed mix of (seed_base = 1 from the config, r) for both optimisers.
   for (std::size_t r = 1; r <= 2; ++r) {
-    const json ra = read_json(d / "runs/aspso" / std::to_string(r) / "record.json");
-    const json rp = read_json(d / "runs/pso" / std::to_string(r) / "record.json");
+    const json ra = test::read_json(d / "runs/aspso" / std::to_string(r) / "record.json");
+    const json rp = test::read_json(d / "runs/pso" / std::to_string(r) / "record.json");
     EXPECT_EQ(ra["seed"].get<std::uint64_t>(), study_run_seed(1, r));
     EXPECT_EQ(rp["seed"].get<std::uint64_t>(), study_run_seed(1, r));
     EXPECT_EQ(ra["study"]["run"].get<std::size_t>(), r);
@@ -136,80 +87,93 @@ TEST(CliStudy, RunsResumesAndRefusesOtherSettings) {
     EXPECT_EQ(rp["optimizer_settings"]["optimizer"], "pso");
     EXPECT_EQ(ra["evaluations"].get<int>(), 8);
   }
-  EXPECT_NE(read_json(d / "runs/aspso/1/record.json")["seed"], read_json(d / "runs/aspso/2/record.json")["seed"]);
+  EXPECT_NE(test::read_json(d / "runs/aspso/1/record.json")["seed"],
+            test::read_json(d / "runs/aspso/2/record.json")["seed"]);
   // The convergence log has the documented columns.
-  EXPECT_EQ(lines(read_text(d / "runs/pso/1/convergence.csv"))[0],
+  EXPECT_EQ(test::lines(test::read_text(d / "runs/pso/1/convergence.csv"))[0],
             "iteration,evaluations,best,mean,diversity,state,w,c1,c2,mutated,wall_seconds");
 
   // Same command again: every run skipped, the summary byte for byte the same, no record redone.
   const std::map<std::string, std::string> before = snapshot(d);
-  const Output again = run(cmd, "study2");
+  const test::CliOutput again = test::run_cli(cmd, "study2");
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.err.find("skipping 4 finished runs"), std::string::npos) << again.err;
-  EXPECT_EQ(read_text(d / "summary.csv"), csv);
+  EXPECT_EQ(test::read_text(d / "summary.csv"), csv);
   EXPECT_EQ(snapshot(d), before);
 
   // Another budget: refused (exit 2) with the differing setting named, nothing written.
-  const Output other = run("study" + kTinyScenario + " --optimizers aspso,pso --runs 2 --budget 12 --out '" + d.string() + "'",
-                           "study3");
+  const test::CliOutput other = test::run_cli(
+      "study" + kTinyScenario + " --optimizers aspso,pso --runs 2 --budget 12 --out '" + d.string() + "'", "study3");
   EXPECT_EQ(other.code, 2) << other.err;
   EXPECT_NE(other.err.find("max_evaluations: 8 -> 12"), std::string::npos) << other.err;
   EXPECT_EQ(snapshot(d), before);
 
   // A lost record: only that run is recomputed, to the same best cost (same seed).
-  const json lost = read_json(d / "runs/pso/2/record.json");
+  const json lost = test::read_json(d / "runs/pso/2/record.json");
   fs::remove(d / "runs/pso/2/record.json");
-  const Output resumed = run(cmd, "study4");
+  const test::CliOutput resumed = test::run_cli(cmd, "study4");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("skipping 3 finished runs"), std::string::npos) << resumed.err;
-  const json redone = read_json(d / "runs/pso/2/record.json");
+  const json redone = test::read_json(d / "runs/pso/2/record.json");
   EXPECT_EQ(redone["best_J"], lost["best_J"]);
   EXPECT_EQ(redone["seed"], lost["seed"]);
-  EXPECT_EQ(read_text(d / "runs/aspso/1/record.json"), before.at((d / "runs/aspso/1/record.json").string()));
+  EXPECT_EQ(test::read_text(d / "runs/aspso/1/record.json"), before.at((d / "runs/aspso/1/record.json").string()));
 }
 
 TEST(CliStudy, SeedsAndResultsIndependentOfOptimiserSetAndThreads) {
   // pso alone, on one thread, in another directory: the same seeds and the same best costs as
   // pso next to aspso on two threads.
-  const fs::path d1 = Scratch::dir() / "seeds_a", d2 = Scratch::dir() / "seeds_b";
-  ASSERT_EQ(run("study" + kTiny + " --optimizers aspso,pso --runs 2 --threads 2 --out '" + d1.string() + "'", "s1").code, 0);
-  ASSERT_EQ(run("study" + kTiny + " --optimizers pso --runs 2 --threads 1 --out '" + d2.string() + "'", "s2").code, 0);
+  const fs::path d1 = test::scratch_dir() / "seeds_a", d2 = test::scratch_dir() / "seeds_b";
+  ASSERT_EQ(
+      test::run_cli("study" + kTiny + " --optimizers aspso,pso --runs 2 --threads 2 --out '" + d1.string() + "'", "s1")
+          .code,
+      0);
+  ASSERT_EQ(
+      test::run_cli("study" + kTiny + " --optimizers pso --runs 2 --threads 1 --out '" + d2.string() + "'", "s2").code,
+      0);
   for (const char* r : {"1", "2"}) {
-    const json a = read_json(d1 / "runs/pso" / r / "record.json"), b = read_json(d2 / "runs/pso" / r / "record.json");
+    const json a = test::read_json(d1 / "runs/pso" / r / "record.json"),
+               b = test::read_json(d2 / "runs/pso" / r / "record.json");
     EXPECT_EQ(a["seed"], b["seed"]);
     EXPECT_EQ(a["best_J"], b["best_J"]);
   }
   // Another seed base changes the seeds.
-  const fs::path d3 = Scratch::dir() / "seeds_c";
-  ASSERT_EQ(run("study" + kTiny + " --optimizers pso --runs 1 --seed-base 5 --out '" + d3.string() + "'", "s3").code, 0);
-  EXPECT_EQ(read_json(d3 / "runs/pso/1/record.json")["seed"].get<std::uint64_t>(), study_run_seed(5, 1));
+  const fs::path d3 = test::scratch_dir() / "seeds_c";
+  ASSERT_EQ(
+      test::run_cli("study" + kTiny + " --optimizers pso --runs 1 --seed-base 5 --out '" + d3.string() + "'", "s3")
+          .code,
+      0);
+  EXPECT_EQ(test::read_json(d3 / "runs/pso/1/record.json")["seed"].get<std::uint64_t>(), study_run_seed(5, 1));
 }
 
 TEST(CliStudy, BadStudyValuesFailEveryCommand) {
   for (const char* sub : {"simulate", "tune", "study"}) {
-    const Output o = run(std::string(sub) + " --config '" + kQuick + "' --set study.runs=0 --out bad", "bad_runs");
+    const test::CliOutput o =
+        test::run_cli(std::string(sub) + " --config '" + kQuick + "' --set study.runs=0 --out bad", "bad_runs");
     EXPECT_EQ(o.code, 2) << sub << ": " << o.err;
     EXPECT_NE(o.err.find("study.runs"), std::string::npos) << o.err;
   }
-  const Output o = run("simulate --config '" + kQuick + "' --set study.optimizers=aspso,foo", "bad_opt");
+  const test::CliOutput o =
+      test::run_cli("simulate --config '" + kQuick + "' --set study.optimizers=aspso,foo", "bad_opt");
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.err.find("unknown optimiser 'foo'"), std::string::npos) << o.err;
-  const Output w = run("simulate --config '" + kQuick + "' --set sweep_weights.perturb=1.5", "bad_perturb");
+  const test::CliOutput w =
+      test::run_cli("simulate --config '" + kQuick + "' --set sweep_weights.perturb=1.5", "bad_perturb");
   EXPECT_EQ(w.code, 2);
   EXPECT_NE(w.err.find("sweep_weights.perturb"), std::string::npos) << w.err;
-  const Output cli = run("study" + kTiny + " --optimizers aspso,simplex --out bad", "bad_cli");
+  const test::CliOutput cli = test::run_cli("study" + kTiny + " --optimizers aspso,simplex --out bad", "bad_cli");
   EXPECT_EQ(cli.code, 2);
-  EXPECT_FALSE(fs::exists(Scratch::dir() / "bad"));
+  EXPECT_FALSE(fs::exists(test::scratch_dir() / "bad"));
 }
 
 TEST(CliStudy, SweepWeightsScalesEachWeightUpAndDown) {
-  const fs::path d = Scratch::dir() / "weights";
+  const fs::path d = test::scratch_dir() / "weights";
   const std::string cmd = "sweep-weights" + kTiny + " --runs 1 --out '" + d.string() + "'";
-  const Output o = run(cmd, "sw1");
+  const test::CliOutput o = test::run_cli(cmd, "sw1");
   ASSERT_EQ(o.code, 0) << o.err;
-  const std::vector<std::string> l = lines(read_text(d / "weights.csv"));
+  const std::vector<std::string> l = test::lines(test::read_text(d / "weights.csv"));
   ASSERT_EQ(l.size(), 6u);
-  const std::vector<std::string> head = split(l[0]);
+  const std::vector<std::string> head = test::split_csv(l[0]);
   ASSERT_EQ(head.size(), 13u + 12u);
   EXPECT_EQ(head[0], "case");
   EXPECT_EQ(head[9], "mae1_mean");
@@ -224,12 +188,12 @@ TEST(CliStudy, SweepWeightsScalesEachWeightUpAndDown) {
                                                                {"w_tv_up", {1000, 0.012, 1, 1}},
                                                                {"w_tv_down", {1000, 0.008, 1, 1}}};
   std::vector<std::string> cases;
-  for (std::size_t k = 1; k < l.size(); ++k) cases.push_back(split(l[k])[0]);
+  for (std::size_t k = 1; k < l.size(); ++k) cases.push_back(test::split_csv(l[k])[0]);
   EXPECT_EQ(cases, (std::vector<std::string>{"baseline", "w_ss_up", "w_ss_down", "w_tv_up", "w_tv_down"}));
   const char* names[] = {"w_ss", "w_tv", "w_os", "w_ts"};
   std::vector<std::uint64_t> seeds;
   for (const auto& [name, w] : expected) {
-    const json rec = read_json(d / "runs" / name / "1/record.json");
+    const json rec = test::read_json(d / "runs" / name / "1/record.json");
     for (int i = 0; i < 4; ++i) {
       // the weight the run was tuned with (the config of its record) and the one the sweep names
       EXPECT_NEAR(rec["config"]["cost"][names[i]].get<double>(), w[i], 1e-12 * w[i]) << name << " " << names[i];
@@ -240,16 +204,19 @@ TEST(CliStudy, SweepWeightsScalesEachWeightUpAndDown) {
   }
   for (std::uint64_t s : seeds) EXPECT_EQ(s, study_run_seed(1, 1));  // common random numbers across cases
   // Resume.
-  const std::string csv = read_text(d / "weights.csv");
-  const Output again = run(cmd, "sw2");
+  const std::string csv = test::read_text(d / "weights.csv");
+  const test::CliOutput again = test::run_cli(cmd, "sw2");
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.err.find("skipping 5 finished runs"), std::string::npos) << again.err;
-  EXPECT_EQ(read_text(d / "weights.csv"), csv);
+  EXPECT_EQ(test::read_text(d / "weights.csv"), csv);
   // The paper's names: w1 alone, by 10 %.
-  const fs::path d2 = Scratch::dir() / "weights_w1";
-  ASSERT_EQ(run("sweep-weights" + kTiny + " --weights w1 --perturb 0.1 --out '" + d2.string() + "'", "sw3").code, 0);
-  EXPECT_EQ(lines(read_text(d2 / "weights.csv")).size(), 4u);
-  EXPECT_NEAR(read_json(d2 / "runs/w_ss_down/1/record.json")["config"]["cost"]["w_ss"].get<double>(), 900.0, 1e-9);
+  const fs::path d2 = test::scratch_dir() / "weights_w1";
+  ASSERT_EQ(
+      test::run_cli("sweep-weights" + kTiny + " --weights w1 --perturb 0.1 --out '" + d2.string() + "'", "sw3").code,
+      0);
+  EXPECT_EQ(test::lines(test::read_text(d2 / "weights.csv")).size(), 4u);
+  EXPECT_NEAR(test::read_json(d2 / "runs/w_ss_down/1/record.json")["config"]["cost"]["w_ss"].get<double>(), 900.0,
+              1e-9);
 }
 
 }  // namespace

@@ -12,28 +12,16 @@
 #include <sstream>
 #include <string>
 
+#include "cli_helpers.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using armtune::test::CliOutput;
+using armtune::test::fresh_temp_dir;
+using armtune::test::run_cli_stdout;
 
-int cli(const std::string& args, std::string* out = nullptr) {
-  const std::string cmd = std::string(ARMTUNE_CLI) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  std::string text;
-  char buf[4096];
-  std::size_t k;
-  while ((k = std::fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, k);
-  const int st = pclose(p);
-  if (out) *out = text;
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-std::string scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("armtune_test_sb_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p.string();
-}
+std::string scratch(const std::string& name) { return fresh_temp_dir("armtune_test_sb_", name); }
 
 const std::string kBase = std::string("sweep-boundary --config ") + ARMTUNE_SOURCE_DIR +
                           "/configs/paper.toml --plant analytic --set scenario.horizon=0.5 --set metrics.t_ss=0.2 "
@@ -41,9 +29,9 @@ const std::string kBase = std::string("sweep-boundary --config ") + ARMTUNE_SOUR
 
 TEST(CliSweepBoundary, WritesSweepFitsAndRecord) {
   const std::string dir = scratch("phi");
-  std::string out;
-  ASSERT_EQ(cli(kBase + "--param Phi --points 3 --span 4 --threads 2 --out " + dir, &out), 0) << out;
-  EXPECT_NE(out.find("| k | multiplier |"), std::string::npos);
+  const CliOutput run = run_cli_stdout(kBase + "--param Phi --points 3 --span 4 --threads 2 --out " + dir);
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_NE(run.out.find("| k | multiplier |"), std::string::npos);
   for (const char* f : {"sweep.csv", "fit.json", "fit.md", "record.json"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   // sweep.csv: 3 points × 6 joints, x_j = m·Φ_j with the configured Φ = 0.05 and m ∈ {1/4, 1, 4}.
   std::ifstream csv(dir + "/sweep.csv");
@@ -91,7 +79,7 @@ TEST(CliSweepBoundary, BadInputExitsTwoAndWritesNothing) {
                           "--param delta --fit cubic", "--param delta --loss l1", "--param K",
                           "--param delta --loss huber --loss-scale -1", "--param delta --set scenario.horizon=-1",
                           "--param delta --threads -2"})
-    EXPECT_EQ(cli(kBase + bad + " --out " + dir), 2) << bad;
+    EXPECT_EQ(run_cli_stdout(kBase + bad + " --out " + dir).code, 2) << bad;
   EXPECT_FALSE(fs::exists(dir));
 }
 

@@ -16,30 +16,17 @@
 #include <string>
 #include <vector>
 
+#include "cli_helpers.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int code = -1;
-  std::string out;
-};
-
-CliRun cli(const std::string& args) {
-  const std::string cmd = std::string(ARMTUNE_CLI) + " " + args + " 2>/dev/null";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t k;
-  while ((k = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, k);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using armtune::test::CliOutput;
+using armtune::test::fresh_temp_dir;
+using armtune::test::run_cli_stdout;
 
 nlohmann::json cli_json(const std::string& args, int expect_code) {
-  const CliRun r = cli(args);
+  const CliOutput r = run_cli_stdout(args);
   EXPECT_EQ(r.code, expect_code) << args << "\n" << r.out;
   try {
     return nlohmann::json::parse(r.out);
@@ -58,11 +45,7 @@ double phi(double x, double a, double d) {
 }
 double psi(double x, double a) { return x == 0 ? 0.0 : std::copysign(std::pow(std::fabs(x), a), x); }
 
-std::string scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("armtune_test_vb_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p.string();
-}
+std::string scratch(const std::string& name) { return fresh_temp_dir("armtune_test_vb_", name); }
 
 TEST(CliVerifyBounds, JsonOfOneCheck) {
   const auto j = cli_json("verify-bounds --alpha 0.6 --delta 0.01 --eps-max 0.01 --lip-max 100 --json", 0);
@@ -125,26 +108,26 @@ TEST(CliVerifyBounds, PropertyOverRandomAlphaDelta) {
 }
 
 TEST(CliVerifyBounds, ExitCodes) {
-  EXPECT_EQ(cli("verify-bounds --alpha 0.6 --delta 0.01").code, 0);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --alpha 0.6 --delta 0.01").code, 0);
   // Bad input: 2.
   for (const char* bad :
        {"--alpha 1.2 --delta 0.01", "--alpha 0 --delta 0.01", "--alpha 1 --delta 0.01", "--alpha 0.6 --delta 0",
         "--alpha 0.6 --delta -1", "--alpha 0.6", "--alpha 0.6 --delta 0.01 --eps-max 0.01",
         "--alpha 0.6 --delta 0.01 --eps-max 0 --lip-max 10", "--alpha 0.6 --delta 0.01 --eps-max 0.01 --lip-max -3",
         "--alpha x --delta 0.01", "--alphas 0.5"})
-    EXPECT_EQ(cli(std::string("verify-bounds ") + bad).code, 2) << bad;
+    EXPECT_EQ(run_cli_stdout(std::string("verify-bounds ") + bad).code, 2) << bad;
   // Empty interval: α = 0.6, ε̄ = 1e-4, L̄ = 10: lo = 0.16^2.5 = 1.02e-2 > hi = (2.882e-4)^(5/3) = 1.2575e-6.
   const auto j = cli_json("verify-bounds --alpha 0.6 --delta 0.01 --eps-max 1e-4 --lip-max 10 --json", 3);
   EXPECT_FALSE(j["feasible"].get<bool>());
   EXPECT_NEAR(j["interval"][0].get<double>(), std::pow(0.16, 2.5), 1e-12);
   EXPECT_NEAR(j["interval"][0].get<double>(), 1.024e-2, 1e-5);
   EXPECT_NEAR(j["interval"][1].get<double>(), 1.2575e-6, 1e-9);
-  EXPECT_EQ(cli("verify-bounds --alpha 0.6 --delta 0.01 --eps-max 1e-4 --lip-max 10").code, 3);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --alpha 0.6 --delta 0.01 --eps-max 1e-4 --lip-max 10").code, 3);
 }
 
 TEST(CliVerifyBounds, TableFromFlagsAndConfig) {
   const std::string dir = scratch("table");
-  const CliRun r = cli("verify-bounds --table --alphas 0.2,0.5,0.8 --deltas 1e-3,1e-2,1e-1 --out " + dir);
+  const CliOutput r = run_cli_stdout("verify-bounds --table --alphas 0.2,0.5,0.8 --deltas 1e-3,1e-2,1e-1 --out " + dir);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("| α | δ |"), std::string::npos);  // the markdown is printed
   std::ifstream csv(dir + "/bounds_table.csv");
@@ -175,16 +158,16 @@ TEST(CliVerifyBounds, TableFromFlagsAndConfig) {
 
 TEST(CliVerifyBounds, NothingWrittenOnBadInput) {
   const std::string dir = scratch("bad");
-  EXPECT_EQ(cli("verify-bounds --table --alphas 0.5,1.5 --deltas 0.01 --out " + dir).code, 2);
-  EXPECT_EQ(cli("verify-bounds --table --alphas 0.5 --deltas 0.01,-1 --out " + dir).code, 2);
-  EXPECT_EQ(cli("verify-bounds --table --alphas 0.5,abc --deltas 0.01 --out " + dir).code, 2);
-  EXPECT_EQ(cli("verify-bounds --table --out " + dir).code, 2);  // no grid at all
+  EXPECT_EQ(run_cli_stdout("verify-bounds --table --alphas 0.5,1.5 --deltas 0.01 --out " + dir).code, 2);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --table --alphas 0.5 --deltas 0.01,-1 --out " + dir).code, 2);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --table --alphas 0.5,abc --deltas 0.01 --out " + dir).code, 2);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --table --out " + dir).code, 2);  // no grid at all
   // A config whose [bounds] is wrong, or has an unknown key.
   const std::string cfg = scratch("bad.toml");
   std::ofstream(cfg) << "[bounds]\nalphas = [0.5]\ndeltas = [0.01]\nsamples = 3\n";
-  EXPECT_EQ(cli("verify-bounds --table --config " + cfg + " --out " + dir).code, 2);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --table --config " + cfg + " --out " + dir).code, 2);
   std::ofstream(cfg) << "[bounds]\nalphas = [0.5, 1.0]\ndeltas = [0.01]\n";
-  EXPECT_EQ(cli("verify-bounds --table --config " + cfg + " --out " + dir).code, 2);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --table --config " + cfg + " --out " + dir).code, 2);
   EXPECT_FALSE(fs::exists(dir));
   fs::remove(cfg);
 }
@@ -240,9 +223,9 @@ TEST(CliVerifyBounds, AlongARecordedRun) {
   // Flags override the record; a record without the law's values needs them.
   EXPECT_DOUBLE_EQ(cli_json("verify-bounds --run " + dir + " --delta 0.02 --json", 0)["delta"].get<double>(), 0.02);
   std::ofstream(dir + "/record.json") << "{\"config\": {}}";
-  EXPECT_EQ(cli("verify-bounds --run " + dir).code, 2);
-  EXPECT_EQ(cli("verify-bounds --run " + dir + " --alpha 0.6 --delta 0.01").code, 0);
-  EXPECT_EQ(cli("verify-bounds --run " + dir + "/missing").code, 2);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --run " + dir).code, 2);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --run " + dir + " --alpha 0.6 --delta 0.01").code, 0);
+  EXPECT_EQ(run_cli_stdout("verify-bounds --run " + dir + "/missing").code, 2);
   fs::remove_all(dir);
 }
 

@@ -2,7 +2,8 @@
 // plant: closed-form solutions, energy conservation, convergence order, no allocation.
 // This TU only: set_is_malloc_allowed(false) then traps Eigen allocations made in inline code here
 // (it acts through eigen_assert, so only in builds without NDEBUG). The library is compiled
-// without it, so the replaced global operator new below counts every allocation in any build.
+// without it, so the counter of alloc_counter.hpp (malloc family and operator new) counts every
+// allocation in any build.
 #define EIGEN_RUNTIME_NO_MALLOC
 
 #include <atomic>
@@ -15,26 +16,11 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "alloc_counter.hpp"
 #include "arm_fixtures.hpp"
 #include "armtune/plants/analytic_plant.hpp"
 #include "armtune/plants/dynamics.hpp"
 #include "armtune/plants/plant.hpp"
-
-// ---- global allocation counter (catches non-Eigen allocations inside the library too) ----
-namespace {
-std::atomic<long> g_allocations{0};
-}
-// noinline: keeps GCC from pairing an inlined free() with operator new (-Wmismatched-new-delete)
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void* operator new[](std::size_t size) { return operator new(size); }
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace armtune {
 namespace {
@@ -327,11 +313,11 @@ TEST(AnalyticPlant, AdvanceDoesNotAllocate) {
     AnalyticPlant plant(m, loads, integ, 1e-5);
     plant.reset(VectorXd::Constant(6, 0.1), VectorXd::Zero(6));
     const VectorXd tau = vec({1.0, -5.0, -2.0, 0.0, 0.0, 0.0});
-    const long before = g_allocations.load();
+    const long before = test::heap_allocations();
     Eigen::internal::set_is_malloc_allowed(false);
     for (int i = 0; i < 20; ++i) plant.advance(tau, 1e-4);
     Eigen::internal::set_is_malloc_allowed(true);
-    EXPECT_EQ(g_allocations.load() - before, 0);
+    EXPECT_EQ(test::heap_allocations() - before, 0);
     EXPECT_TRUE(plant.q().allFinite());
   }
 }

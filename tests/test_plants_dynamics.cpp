@@ -3,7 +3,8 @@
 // closed form of a one-link pendulum.
 // This TU only: set_is_malloc_allowed(false) then traps Eigen allocations made in inline code here
 // (it acts through eigen_assert, so only in builds without NDEBUG). The library is compiled
-// without it, so the replaced global operator new below counts every allocation in any build.
+// without it, so the counter of alloc_counter.hpp (malloc family and operator new) counts every
+// allocation in any build.
 #define EIGEN_RUNTIME_NO_MALLOC
 
 #include <atomic>
@@ -17,25 +18,10 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "alloc_counter.hpp"
 #include "arm_fixtures.hpp"
 #include "armtune/plants/arm_model.hpp"
 #include "armtune/plants/dynamics.hpp"
-
-// ---- global allocation counter (catches non-Eigen allocations inside the library too) ----
-namespace {
-std::atomic<long> g_allocations{0};
-}
-// noinline: keeps GCC from pairing an inlined free() with operator new (-Wmismatched-new-delete)
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void* operator new[](std::size_t size) { return operator new(size); }
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace armtune {
 namespace {
@@ -441,7 +427,7 @@ TEST(Dynamics, AlgorithmsDoNotAllocate) {
     const VectorXd q = random_vector(gen, n, kPi), dq = random_vector(gen, n, 2.0),
                    ddq = random_vector(gen, n, 5.0), v = random_vector(gen, n, 1.0);
     double sink = 0.0;
-    const long before = g_allocations.load();
+    const long before = test::heap_allocations();
     Eigen::internal::set_is_malloc_allowed(false);
     for (int rep = 0; rep < 3; ++rep) {
       forward_kinematics(m, d, q);
@@ -453,7 +439,7 @@ TEST(Dynamics, AlgorithmsDoNotAllocate) {
       sink += forward_dynamics(m, d, q, dq, ddq)[0];
     }
     Eigen::internal::set_is_malloc_allowed(true);
-    const long after = g_allocations.load();
+    const long after = test::heap_allocations();
     EXPECT_EQ(after - before, 0) << m.name << " n=" << n;
     EXPECT_TRUE(std::isfinite(sink));
   }

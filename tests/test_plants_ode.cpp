@@ -17,31 +17,17 @@
 #include <utility>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "arm_fixtures.hpp"
 #include "armtune/plants/analytic_plant.hpp"
 #include "armtune/plants/dynamics.hpp"
 #include "armtune/plants/ode_plant.hpp"
 #include "armtune/plants/plant.hpp"
 
-// Counting global operator new (this test binary only): lets a test check that a loop allocates
-// nothing through C++ allocation.
+// ODE allocations through its own hooks (the C++ and malloc heap: alloc_counter.hpp).
 namespace {
-std::atomic<long> g_new_calls{0};
 std::atomic<long> g_ode_allocs{0};
 }  // namespace
-
-void* operator new(std::size_t size) {
-  g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-// Out of line, so that GCC does not pair the inlined malloc/free with new/delete and warn.
-[[gnu::noinline]] static void release(void* p) noexcept { std::free(p); }
-void operator delete(void* p) noexcept { release(p); }
-void operator delete[](void* p) noexcept { release(p); }
-void operator delete(void* p, std::size_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t) noexcept { release(p); }
 
 namespace armtune {
 namespace {
@@ -374,14 +360,14 @@ TEST(OdePlant, AdvanceDoesNotAllocate) {
   OdePlant plant(model, friction_and_disturbance(), 1e-4);
   plant.reset(Eigen::VectorXd::Constant(6, 0.2), Eigen::VectorXd::Constant(6, 0.1));
   const Eigen::VectorXd tau = Eigen::VectorXd::Constant(6, 0.05);
-  const long new_before = g_new_calls.load(), ode_before = g_ode_allocs.load();
+  const long heap_before = test::heap_allocations(), ode_before = g_ode_allocs.load();
   for (int k = 0; k < 1000; ++k) plant.advance(tau, 1e-3);  // from the very first advance()
-  const long new_calls = g_new_calls.load() - new_before,
+  const long heap_allocs = test::heap_allocations() - heap_before,
              ode_allocs = g_ode_allocs.load() - ode_before;
   dSetAllocHandler(nullptr);
   dSetReallocHandler(nullptr);
   dSetFreeHandler(nullptr);
-  EXPECT_EQ(new_calls, 0);
+  EXPECT_EQ(heap_allocs, 0);
   EXPECT_EQ(ode_allocs, 0);  // ODE's stepping arena is sized by the constructor's warm-up step
 }
 

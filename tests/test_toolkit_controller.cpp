@@ -16,50 +16,12 @@
 #include <string>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "arm_fixtures.hpp"
 #include "armtune/plants/dynamics.hpp"
 #include "armtune/toolkit/closed_loop.hpp"
 #include "armtune/toolkit/controller.hpp"
 #include "armtune/toolkit/fractional.hpp"
-
-// Heap allocation counter, armed only around the code under test: the malloc family is
-// interposed (Eigen allocates through malloc, libstdc++'s operator new calls malloc).
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-}
-namespace {
-std::atomic<bool> g_alloc_armed{false};
-std::atomic<long> g_alloc_count{0};
-inline void note_alloc() {
-  if (g_alloc_armed.load(std::memory_order_relaxed)) g_alloc_count.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-extern "C" {
-void* malloc(std::size_t n) noexcept {
-  note_alloc();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t c, std::size_t n) noexcept {
-  note_alloc();
-  return __libc_calloc(c, n);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  note_alloc();
-  return __libc_realloc(p, n);
-}
-int posix_memalign(void** out, std::size_t align, std::size_t n) noexcept {
-  note_alloc();
-  *out = __libc_memalign(align, n);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void* aligned_alloc(std::size_t align, std::size_t n) noexcept {
-  note_alloc();
-  return __libc_memalign(align, n);
-}
-}
 
 namespace armtune {
 namespace {
@@ -631,12 +593,10 @@ TEST(ControllerClosedLoop, SuperTwistingWithoutUncertaintyDrivesSToZeroAndTracks
 // ============================================================================ no allocation
 
 TEST(ControllerAllocation, CounterSeesEigenHeap) {
-  g_alloc_count = 0;
-  g_alloc_armed = true;
+  test::AllocationCount allocations;
   VectorXd v(500);
   v.setOnes();
-  g_alloc_armed = false;
-  EXPECT_GE(g_alloc_count.load(), 1);
+  EXPECT_GE(allocations.stop(), 1);
   EXPECT_EQ(v.sum(), 500.0);
 }
 
@@ -656,11 +616,9 @@ TEST(ControllerAllocation, ComputeDoesNotAllocate) {
     c->reset();
     VectorXd tau(kN);
     c->compute(inputs[0].t, inputs[0].q, inputs[0].dq, inputs[0].qd, inputs[0].dqd, inputs[0].ddqd, tau);
-    g_alloc_count = 0;
-    g_alloc_armed = true;
+    test::AllocationCount allocations;
     for (const TickInput& in : inputs) c->compute(in.t, in.q, in.dq, in.qd, in.dqd, in.ddqd, tau);
-    g_alloc_armed = false;
-    EXPECT_EQ(g_alloc_count.load(), 0) << spec.law << " (" << spec.fractional.method << ")";
+    EXPECT_EQ(allocations.stop(), 0) << spec.law << " (" << spec.fractional.method << ")";
     EXPECT_TRUE(tau.allFinite());
   }
 }

@@ -15,44 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "armtune/toolkit/fractional.hpp"
-
-// Counts every heap allocation of the process by interposing the malloc family: this catches
-// Eigen's aligned_malloc (which bypasses operator new) and, since libstdc++'s operator new calls
-// malloc, every operator new as well (checked by AllocationCounter below). glibc-specific
-// (__libc_malloc & co.).
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-}
-namespace {
-std::atomic<long> g_heap_allocations{0};
-}  // namespace
-extern "C" {
-void* malloc(std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t c, std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(c, n);
-}
-void* realloc(void* p, std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-int posix_memalign(void** out, std::size_t align, std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  *out = __libc_memalign(align, n);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void* aligned_alloc(std::size_t align, std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(align, n);
-}
-}
 
 namespace armtune {
 namespace {
@@ -117,20 +81,8 @@ void print_rows(const char* method, double mu, const RunErrors& r) {
         r.e[0][i].max_abs, r.e[1][i].max_abs, r.e[2][i].max_abs);
 }
 
-// The counter itself: it must see Eigen's heap (aligned_malloc -> malloc) and operator new, or
-// the no-allocation tests below could not fail.
-TEST(AllocationCounter, SeesEigenAndOperatorNew) {
-  const long before = g_heap_allocations.load();
-  Eigen::VectorXd v(1000);
-  v.setZero();
-  const long mid = g_heap_allocations.load();
-  auto* p = new double[10];
-  p[0] = v[0];
-  const long after = g_heap_allocations.load();
-  delete[] p;
-  EXPECT_GE(mid - before, 1);
-  EXPECT_GE(after - mid, 1);
-}
+// The counter itself is checked by AllocationCounter.SeesMallocEigenAndOperatorNew
+// (alloc_counter.hpp), so the no-allocation tests below can fail.
 
 const double kMus[3] = {0.3, 0.5, 0.8};
 
@@ -473,13 +425,13 @@ TEST(FractionalInterface, StepDoesNotAllocate) {
     auto fi = make_fractional_integral(fs, 6, 1e-3);
     Eigen::VectorXd u = Eigen::VectorXd::Constant(6, 0.3), du = Eigen::VectorXd::Constant(6, 1.0);
     double sink = 0.0;
-    const long before = g_heap_allocations.load();
+    const long before = test::heap_allocations();
     for (int k = 0; k < 400; ++k) {
       u[0] = 0.001 * k;
       fi->step(u, du);
       sink += fi->value()[0] + fi->derivative()[0];
     }
-    const long after = g_heap_allocations.load();
+    const long after = test::heap_allocations();
     EXPECT_EQ(after - before, 0) << method;
     EXPECT_TRUE(std::isfinite(sink));
   }

@@ -15,41 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "armtune/toolkit/cost_terms.hpp"
 #include "armtune/toolkit/metrics.hpp"
-
-// Allocation counter: operator new and malloc (Eigen allocates through malloc) count while armed.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-void note_allocation() {
-  if (g_count_allocations.load(std::memory_order_relaxed)) ++g_allocations;
-}
-}  // namespace
-
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void __libc_free(void*);
-extern "C" void* malloc(std::size_t size) noexcept {
-  note_allocation();
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
-  note_allocation();
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* p, std::size_t size) noexcept {
-  note_allocation();
-  return __libc_realloc(p, size);
-}
-void* operator new(std::size_t size) {
-  note_allocation();
-  if (void* p = __libc_malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
 
 using namespace armtune;
 
@@ -778,18 +746,15 @@ TEST(Cost, AddDoesNotAllocate) {
   acc.reset(r.e.row(0).transpose(), 0.0);
 
   // The counter itself sees an Eigen heap allocation (so this test can fail).
-  g_allocations = 0;
-  g_count_allocations = true;
+  armtune::test::AllocationCount probe_allocations;
   {
     Eigen::VectorXd probe(1000);
     probe.setZero();
     EXPECT_EQ(probe.sum(), 0.0);
   }
-  g_count_allocations = false;
-  EXPECT_GT(g_allocations.load(), 0);
+  EXPECT_GT(probe_allocations.stop(), 0);
 
-  g_allocations = 0;
-  g_count_allocations = true;
+  armtune::test::AllocationCount allocations;
   double sink = 0.0;
   for (Eigen::Index k = 0; k < r.e.rows(); ++k) {
     acc.add(static_cast<double>(k) * 1e-3, Eigen::Map<const Eigen::VectorXd>(r.e.data() + k * n, n),
@@ -797,7 +762,6 @@ TEST(Cost, AddDoesNotAllocate) {
     sink += acc.lower_bound().J;
   }
   sink += acc.finish().J;
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(allocations.stop(), 0);
   EXPECT_TRUE(std::isfinite(sink));
 }

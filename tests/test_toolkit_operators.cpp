@@ -10,63 +10,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "alloc_counter.hpp"
 #include "armtune/toolkit/boundary_layer.hpp"
 #include "armtune/toolkit/rbf_network.hpp"
-
-// Counts every heap allocation of the process by interposing the malloc family: this catches
-// Eigen's aligned_malloc (which bypasses operator new) and, since libstdc++'s operator new calls
-// malloc, every operator new as well (checked by AllocationCounter below). glibc-specific
-// (__libc_malloc & co.).
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-}
-namespace {
-std::atomic<long> g_heap_allocations{0};
-}  // namespace
-extern "C" {
-void* malloc(std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t c, std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(c, n);
-}
-void* realloc(void* p, std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-int posix_memalign(void** out, std::size_t align, std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  *out = __libc_memalign(align, n);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void* aligned_alloc(std::size_t align, std::size_t n) {
-  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(align, n);
-}
-}
 
 namespace armtune {
 namespace {
 
-// The counter itself: it must see Eigen's heap (aligned_malloc -> malloc) and operator new, or
-// the no-allocation tests below could not fail.
-TEST(AllocationCounter, SeesEigenAndOperatorNew) {
-  const long before = g_heap_allocations.load();
-  Eigen::VectorXd v(1000);
-  v.setZero();
-  const long mid = g_heap_allocations.load();
-  auto* p = new double[10];
-  p[0] = v[0];
-  const long after = g_heap_allocations.load();
-  delete[] p;
-  EXPECT_GE(mid - before, 1);
-  EXPECT_GE(after - mid, 1);
-}
+// The counter itself is checked by AllocationCounter.SeesMallocEigenAndOperatorNew
+// (alloc_counter.hpp), so the no-allocation tests below can fail.
 
 TEST(BoundaryLayer, SatPsiSigValues) {
   EXPECT_EQ(sat(0.3), 0.3);
@@ -230,11 +182,11 @@ TEST(BoundaryLayer, ElementWiseMatchesScalarAndDoesNotAllocate) {
   Eigen::VectorXd x(6), out(6), in_place(6);
   x << -0.3, -0.01, 0.0, 0.004, 0.02, 2.0;
   const double a = 0.6, d = 0.01;
-  const long before = g_heap_allocations.load();
+  const long before = test::heap_allocations();
   phi_delta(x, a, d, out);
   for (int i = 0; i < 6; ++i) in_place[i] = x[i];
   phi_delta(in_place, a, d, in_place);  // aliasing is allowed
-  const long after = g_heap_allocations.load();
+  const long after = test::heap_allocations();
   EXPECT_EQ(after - before, 0);
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(out[i], phi_delta(x[i], a, d));
@@ -335,14 +287,14 @@ TEST(RbfNetwork, PerTickCallsDoNotAllocate) {
   RbfNetwork net(st, 6, 1e-4);
   Eigen::VectorXd s = Eigen::VectorXd::Constant(6, 0.1);
   double sink = 0.0;
-  const long before = g_heap_allocations.load();
+  const long before = test::heap_allocations();
   for (int k = 0; k < 1000; ++k) {
     s[0] = 0.001 * k;
     sink += net.evaluate(s)[0];
     net.adapt(s);
     sink += net.evaluate_and_adapt(s)[5];
   }
-  const long after = g_heap_allocations.load();
+  const long after = test::heap_allocations();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }

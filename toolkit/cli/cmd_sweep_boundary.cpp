@@ -24,6 +24,7 @@
 #include "armtune/analysis/boundary_sweep.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "format.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -40,16 +41,8 @@ struct SweepOptions {
   bool plots = false;
 };
 
-std::string e3(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3e", v);
-  return buf;
-}
-std::string g4(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+std::string e3(double v) { return format_e(v, 3); }
+std::string g4(double v) { return format_g(v, 4); }
 
 // NaN/inf as null (JSON has no NaN).
 nlohmann::json jnum(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }

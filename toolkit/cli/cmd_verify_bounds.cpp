@@ -27,6 +27,7 @@
 #include "armtune/plants/config_reader.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "format.hpp"
 
 namespace armtune::cli {
 
@@ -50,11 +51,7 @@ const char* kC1Note =
     "delta^(alpha-1) inside to alpha delta^(alpha-1) outside (a jump of delta^(alpha-1)). It is C1 "
     "at 0 and everywhere else. Reported as measured; not part of Theorem 1's checks or the exit code.";
 
-std::string g(double v, int digits = 10) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string g(double v, int digits = 10) { return format_g(v, digits); }
 
 // Both of --eps-max and --lip-max, or neither.
 bool want_interval(const VerifyOptions& o) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "format.hpp"
 #include "plots.hpp"
 
 namespace armtune::cli {
@@ -14,11 +15,7 @@ namespace {
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf", "#7f7f7f"};
 const char* colour(std::size_t k) { return kColours[k % 8]; }
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.10g", v);
-  return buf;
-}
+std::string num(double v) { return format_g(v, 10); }
 
 // gnuplot single-quoted text: a quote is doubled.
 std::string quoted(const std::string& s) {
