@@ -133,11 +133,11 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
 bool run_finished(const std::string& dir) { return fs::exists(dir + "/record.json"); }
 
 void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
-  std::vector<const TuneJob*> todo;
+  std::vector<const TuneJob*> pending;
   std::size_t finished = 0;
   for (const TuneJob& j : jobs) {
     if (!run_finished(j.dir)) {
-      todo.push_back(&j);
+      pending.push_back(&j);
       continue;
     }
     const nlohmann::json rec = read_json(j.dir + "/record.json");
@@ -149,12 +149,12 @@ void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
   }
   if (finished > 0)
     std::fprintf(stderr, "%s: skipping %zu finished runs (of %zu); %zu to do\n", what.c_str(), finished, jobs.size(),
-                 todo.size());
+                 pending.size());
   const auto start = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < todo.size(); ++k) {
-    const TuneJob& j = *todo[k];
+  for (std::size_t k = 0; k < pending.size(); ++k) {
+    const TuneJob& j = *pending[k];
     std::fprintf(stderr, "%s: %s, seed %llu (%zu of %zu to do)\n", what.c_str(), j.label.c_str(),
-                 static_cast<unsigned long long>(j.seed), k + 1, todo.size());
+                 static_cast<unsigned long long>(j.seed), k + 1, pending.size());
     const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, what + " " + j.label);
     write_file_atomic(j.dir + "/convergence.csv", convergence_csv(r.opt.log));
     write_file_atomic(j.dir + "/best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
@@ -163,7 +163,7 @@ void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
     rec["study"] = j.extra;
     write_file_atomic(j.dir + "/record.json", rec.dump(2) + "\n");  // last: marks the run finished
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double left = el / static_cast<double>(k + 1) * static_cast<double>(todo.size() - k - 1);
+    const double left = el / static_cast<double>(k + 1) * static_cast<double>(pending.size() - k - 1);
     std::fprintf(stderr, "%s: %s: best J %.6g in %.1f s; %zu/%zu runs done, %.0f s elapsed, ~%.0f s left\n",
                  what.c_str(), j.label.c_str(), r.opt.best_value, r.opt.wall_seconds, finished + k + 1, jobs.size(),
                  el, left);
