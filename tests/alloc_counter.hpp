@@ -24,18 +24,46 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+// The allocator the counted functions forward to: glibc's, or — in an AddressSanitizer build
+// (the debug preset), where free() is ASan's — ASan's own entry points, so that every block is
+// still allocated and freed by the same allocator.
+#if defined(__SANITIZE_ADDRESS__)
+extern "C" {
+void* __interceptor_malloc(std::size_t);
+void* __interceptor_calloc(std::size_t, std::size_t);
+void* __interceptor_realloc(void*, std::size_t);
+int __interceptor_posix_memalign(void**, std::size_t, std::size_t);
+void* __interceptor_aligned_alloc(std::size_t, std::size_t);
+void* __interceptor_memalign(std::size_t, std::size_t);
+}
+#define ARMTUNE_REAL_MALLOC(n) __interceptor_malloc(n)
+#define ARMTUNE_REAL_CALLOC(c, n) __interceptor_calloc(c, n)
+#define ARMTUNE_REAL_REALLOC(p, n) __interceptor_realloc(p, n)
+#define ARMTUNE_REAL_POSIX_MEMALIGN(o, a, n) __interceptor_posix_memalign(o, a, n)
+#define ARMTUNE_REAL_ALIGNED_ALLOC(a, n) __interceptor_aligned_alloc(a, n)
+#define ARMTUNE_REAL_MEMALIGN(a, n) __interceptor_memalign(a, n)
+#else
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
 void* __libc_memalign(std::size_t, std::size_t);
 }
+#define ARMTUNE_REAL_MALLOC(n) __libc_malloc(n)
+#define ARMTUNE_REAL_CALLOC(c, n) __libc_calloc(c, n)
+#define ARMTUNE_REAL_REALLOC(p, n) __libc_realloc(p, n)
+#define ARMTUNE_REAL_POSIX_MEMALIGN(o, a, n) ((*(o) = __libc_memalign(a, n)) ? 0 : 12 /* ENOMEM */)
+#define ARMTUNE_REAL_ALIGNED_ALLOC(a, n) __libc_memalign(a, n)
+#define ARMTUNE_REAL_MEMALIGN(a, n) __libc_memalign(a, n)
+#endif
 
 namespace armtune::test {
 namespace detail {
 // Constant-initialised, so allocations made before main() are counted safely.
 inline std::atomic<long> g_heap_allocations{0};
-inline void note_heap_allocation() noexcept { g_heap_allocations.fetch_add(1, std::memory_order_relaxed); }
+// Not instrumented by AddressSanitizer: ASan calls malloc while it sets itself up, before its
+// shadow memory exists.
+[[gnu::no_sanitize_address]] inline void note_heap_allocation() noexcept { g_heap_allocations.fetch_add(1, std::memory_order_relaxed); }
 }  // namespace detail
 
 // Heap allocations of the whole process (all threads) since it started.
@@ -68,30 +96,29 @@ class AllocationCount {
 
 // ---- the interposed malloc family --------------------------------------------------------------
 extern "C" {
-void* malloc(std::size_t n) noexcept {
+[[gnu::no_sanitize_address]] void* malloc(std::size_t n) noexcept {
   armtune::test::detail::note_heap_allocation();
-  return __libc_malloc(n);
+  return ARMTUNE_REAL_MALLOC(n);
 }
-void* calloc(std::size_t c, std::size_t n) noexcept {
+[[gnu::no_sanitize_address]] void* calloc(std::size_t c, std::size_t n) noexcept {
   armtune::test::detail::note_heap_allocation();
-  return __libc_calloc(c, n);
+  return ARMTUNE_REAL_CALLOC(c, n);
 }
-void* realloc(void* p, std::size_t n) noexcept {
+[[gnu::no_sanitize_address]] void* realloc(void* p, std::size_t n) noexcept {
   armtune::test::detail::note_heap_allocation();
-  return __libc_realloc(p, n);
+  return ARMTUNE_REAL_REALLOC(p, n);
 }
-int posix_memalign(void** out, std::size_t align, std::size_t n) noexcept {
+[[gnu::no_sanitize_address]] int posix_memalign(void** out, std::size_t align, std::size_t n) noexcept {
   armtune::test::detail::note_heap_allocation();
-  *out = __libc_memalign(align, n);
-  return *out ? 0 : 12;  // ENOMEM
+  return ARMTUNE_REAL_POSIX_MEMALIGN(out, align, n);
 }
-void* aligned_alloc(std::size_t align, std::size_t n) noexcept {
+[[gnu::no_sanitize_address]] void* aligned_alloc(std::size_t align, std::size_t n) noexcept {
   armtune::test::detail::note_heap_allocation();
-  return __libc_memalign(align, n);
+  return ARMTUNE_REAL_ALIGNED_ALLOC(align, n);
 }
-void* memalign(std::size_t align, std::size_t n) noexcept {
+[[gnu::no_sanitize_address]] void* memalign(std::size_t align, std::size_t n) noexcept {
   armtune::test::detail::note_heap_allocation();
-  return __libc_memalign(align, n);
+  return ARMTUNE_REAL_MEMALIGN(align, n);
 }
 }
 
