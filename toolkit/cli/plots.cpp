@@ -46,9 +46,11 @@ std::string panel_grid(int n, int& rows, int& cols) {
   return os.str();
 }
 
-// max |column| over rows with t >= t_from across the runs' timeseries.csv (0 if none).
-double max_abs_after(const std::vector<SchemeRun>& runs, int col, double t_from) {
-  double m = 0.0;
+// min and max of `col` over rows with t in [t_from, t_to] across the runs' timeseries.csv
+// ({0, 0} if there are none).
+std::pair<double, double> range_between(const std::vector<SchemeRun>& runs, int col, double t_from, double t_to) {
+  double lo = 0.0, hi = 0.0;
+  bool any = false;
   for (const SchemeRun& r : runs) {
     std::ifstream in(r.dir + "/timeseries.csv");
     std::string line;
@@ -57,14 +59,22 @@ double max_abs_after(const std::vector<SchemeRun>& runs, int col, double t_from)
       const char* p = line.c_str();
       char* end = nullptr;
       const double t = std::strtod(p, &end);
-      if (t < t_from) continue;
+      if (t < t_from || t > t_to) continue;
       for (int c = 2; c <= col && end && *end == ','; ++c) {
         const double v = std::strtod(end + 1, &end);
-        if (c == col) m = std::max(m, std::abs(v));
+        if (c != col) continue;
+        lo = any ? std::min(lo, v) : v;
+        hi = any ? std::max(hi, v) : v;
+        any = true;
       }
     }
   }
-  return m;
+  return {lo, hi};
+}
+
+double max_abs_after(const std::vector<SchemeRun>& runs, int col, double t_from) {
+  const auto [lo, hi] = range_between(runs, col, t_from, 1e300);
+  return std::max(std::abs(lo), std::abs(hi));
 }
 
 // One multiplot figure with a panel per joint of signal `kind` for every run; when `zoom` > 0
@@ -105,9 +115,23 @@ std::string joint_figure(const std::vector<SchemeRun>& runs, int n, int kind, co
     if (zoom_hi > zoom_lo) {
       // the inset: the upper right of the panel, no key, its own y range
       os << "set origin " << x0 + 0.58 * w << "," << y0 + 0.52 * h << "\nset size " << 0.38 * w << "," << 0.36 * h
-         << "\nset xrange [" << zoom_lo << ":" << zoom_hi << "]\nset autoscale y\nunset xlabel\nunset ylabel\n"
-         << "set tics font ',7'\nset format y '%.1e'\n"
-         << "unset key\nset object 1 rectangle from graph 0,0 to graph 1,1 behind fc rgb 'white' fs solid 1.0\n";
+         << "\nset xrange [" << zoom_lo << ":" << zoom_hi << "]\nunset xlabel\nunset ylabel\n"
+         << "set tics font ',7'\nset format y '%.2e'\n";
+      // the inset's own y range with three ticks (autoscaled ticks crowd a small panel)
+      auto [lo, hi] = range_between(runs, column(kind, i, n), zoom_lo, zoom_hi);
+      if (with_ref) {
+        const auto [rlo, rhi] = range_between(runs, column(2, i, n), zoom_lo, zoom_hi);
+        lo = std::min(lo, rlo);
+        hi = std::max(hi, rhi);
+      }
+      if (hi > lo) {
+        const double pad = 0.08 * (hi - lo);
+        os << "set yrange [" << lo - pad << ":" << hi + pad << "]\nset ytics " << lo << ", " << 0.5 * (hi - lo) << ", "
+           << hi << "\n";
+      } else {
+        os << "set autoscale y\n";
+      }
+      os << "unset key\nset object 1 rectangle from graph 0,0 to graph 1,1 behind fc rgb 'white' fs solid 1.0\n";
       os << "plot ";
       first = true;
       if (with_ref) {
@@ -120,7 +144,7 @@ std::string joint_figure(const std::vector<SchemeRun>& runs, int n, int kind, co
            << column(kind, i, n) << " with lines lw 1.2 lc rgb '" << kColours[k % 6] << "' notitle";
         first = false;
       }
-      os << "\nunset object 1\nset format y '% h'\n";
+      os << "\nunset object 1\nset format y '% h'\nset ytics autofreq\n";
     }
   }
   os << "unset multiplot\n";
