@@ -1,4 +1,10 @@
 find_package(GTest REQUIRED)
+# Per-test time limit: sanitizer (Debug) builds run the closed-loop tests ~10x slower.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(ARMTUNE_TEST_TIMEOUT 1800)
+else()
+  set(ARMTUNE_TEST_TIMEOUT 300)
+endif()
 include(GoogleTest)
 # One test program per tests/test_<module>_<topic>.cpp; it links only its module (and what that
 # module depends on), so a module's tests build without the folders above it.
@@ -19,10 +25,11 @@ foreach(src ${test_srcs})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock armtune_warnings)
   target_compile_definitions(${name} PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ARMTUNE_CLI="${CMAKE_BINARY_DIR}/bin/armtune")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARMTUNE_TEST_TIMEOUT})
 endforeach()
 
 # The installed package works from another CMake project (examples/consumer).
 add_test(NAME find_package_consumer
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
