@@ -73,14 +73,14 @@ double* scalar_field(ControllerSpec& s, const std::string& name) {
   return nullptr;
 }
 
+}  // namespace
+
 // Allowed range of each parameter (SPEC §2–4).
-Range range_of(const std::string& name) {
+Range parameter_range(const std::string& name) {
   if (name == "mu" || name == "alpha") return Range::open(0.0, 1.0);
   if (name == "delta" || name == "Phi") return Range::positive();
   return Range::non_negative();
 }
-
-}  // namespace
 
 std::vector<std::string> tunable_parameters(const std::string& law) {
   std::vector<std::string> out;
@@ -128,7 +128,7 @@ double get_parameter(const ControllerSpec& spec, const std::string& name, int jo
 void validate(const ControllerSpec& spec, int n) {
   for (const auto& p : params_of(spec.law)) {
     auto& s = const_cast<ControllerSpec&>(spec);
-    const Range r = range_of(p.name);
+    const Range r = parameter_range(p.name);
     if (p.per_joint) {
       const Eigen::VectorXd& v = *vector_field(s, p.name);
       if (v.size() != n)
@@ -150,7 +150,7 @@ ControllerSpec read_controller(const ConfigNode& node, const std::string& law, i
   ControllerSpec s;
   s.law = law;
   for (const auto& p : params_of(law)) {
-    const Range r = range_of(p.name);
+    const Range r = parameter_range(p.name);
     if (p.per_joint)
       *vector_field(s, p.name) = node.vector(p.name, n, r);
     else

@@ -27,9 +27,7 @@ void apply_params_file(ConfigDoc& doc, const std::string& params_file, const std
       for (const auto& name : names) allowed += (allowed.empty() ? "" : ", ") + name;
       root.fail(k, "is not a parameter of " + law + " (allowed: " + allowed + ")");
     }
-    const Range r = (k == "mu" || k == "alpha") ? Range::open(0.0, 1.0)
-                    : (k == "delta" || k == "Phi") ? Range::positive()
-                                                   : Range::non_negative();
+    const Range r = parameter_range(k);
     if (is_per_joint(law, k))
       root.vector(k, n, r);
     else

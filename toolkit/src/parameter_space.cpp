@@ -8,14 +8,6 @@ namespace armtune {
 
 std::string ParameterDef::label() const { return joint < 0 ? name : name + std::to_string(joint + 1); }
 
-namespace {
-Range allowed_range(const std::string& name) {
-  if (name == "mu" || name == "alpha") return Range::open(0.0, 1.0);
-  if (name == "delta" || name == "Phi") return Range::positive();
-  return Range::non_negative();
-}
-}  // namespace
-
 ParameterSpace::ParameterSpace(std::string law, int n, std::vector<ParameterDef> defs)
     : law_(std::move(law)), n_(n), defs_(std::move(defs)) {
   const std::vector<std::string> names = tunable_parameters(law_);
@@ -30,7 +22,7 @@ ParameterSpace::ParameterSpace(std::string law, int n, std::vector<ParameterDef>
     if (d.joint >= 0 && !is_per_joint(law_, d.name))
       throw std::invalid_argument(where + ": " + d.name + " is a scalar: joint must be 0 (all)");
     if (d.joint >= n_) throw std::invalid_argument(where + ": joint must be in 0.." + std::to_string(n_));
-    const Range r = allowed_range(d.name);
+    const Range r = parameter_range(d.name);
     if (d.tuned) {
       if (!(d.lower < d.upper)) throw std::invalid_argument(where + ": lower must be < upper");
       if (!r.contains(d.lower) || !r.contains(d.upper))

@@ -50,6 +50,8 @@ void validate(const ControllerSpec& spec, int n);
 // Names a tuned parameter may take for `law` (scalars and per-joint vectors), e.g. "kp", "eta".
 std::vector<std::string> tunable_parameters(const std::string& law);
 bool is_per_joint(const std::string& law, const std::string& name);
+// The values a parameter may take: mu, alpha in (0, 1); delta, Phi > 0; every gain >= 0.
+Range parameter_range(const std::string& name);
 // Writes a value into the spec: joint < 0 sets every joint of a per-joint gain (or a scalar),
 // joint in [0, n) one joint. Throws std::invalid_argument for an unknown name.
 void set_parameter(ControllerSpec& spec, const std::string& name, int joint, double value);
