@@ -11,7 +11,6 @@ endif()
 
 option(ARMTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ARMTUNE_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
-option(ARMTUNE_BUILD_EXAMPLES "Build the examples" ON)
 option(ARMTUNE_NATIVE "Compile with -march=native (benchmarks; results stay deterministic per machine)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
@@ -38,50 +37,52 @@ if(ARMTUNE_NATIVE)
   target_compile_options(armtune_warnings INTERFACE -march=native)
 endif()
 
-# armtune_add_module(<folder> <deps...>): one library target per folder, sources globbed
-# from <folder>/src, public headers under <folder>/include/armtune/<folder>.
+# armtune_add_module(<folder> [PUBLIC deps...] [PRIVATE deps...]): one library target per
+# folder, sources globbed from <folder>/src (readers in <folder>/src/readers), public headers
+# under <folder>/include/armtune/<folder>. A dependency that no public header exposes is PRIVATE.
 function(armtune_add_module folder)
+  cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/src/*.cpp)
-  if(NOT srcs)  # a module whose sources are still to come builds as an empty library
-    set(srcs ${CMAKE_CURRENT_BINARY_DIR}/armtune_${folder}_empty.cpp)
-    file(WRITE ${srcs} "")
-  endif()
   add_library(armtune_${folder} ${srcs})
   add_library(armtune::${folder} ALIAS armtune_${folder})
   set_target_properties(armtune_${folder} PROPERTIES EXPORT_NAME ${folder})
   target_include_directories(armtune_${folder} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${folder}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(armtune_${folder} PUBLIC ${ARGN} PRIVATE $<BUILD_INTERFACE:armtune_warnings>)
+  target_link_libraries(armtune_${folder} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE} $<BUILD_INTERFACE:armtune_warnings>)
   install(DIRECTORY ${folder}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
-# Dependencies point one way: plants <- toolkit <- optimisers <- analysis <- cli.
-armtune_add_module(plants Eigen3::Eigen tomlplusplus::tomlplusplus PkgConfig::ODE Threads::Threads)
-armtune_add_module(toolkit armtune_plants nlohmann_json::nlohmann_json)
-armtune_add_module(optimisers armtune_toolkit NLopt::nlopt Threads::Threads)
-armtune_add_module(analysis armtune_optimisers Ceres::ceres)
-
-add_library(armtune_all INTERFACE)
-add_library(armtune::armtune ALIAS armtune_all)
-set_target_properties(armtune_all PROPERTIES EXPORT_NAME armtune)
-target_link_libraries(armtune_all INTERFACE armtune_plants armtune_toolkit armtune_optimisers armtune_analysis)
-
-# Version and git revision baked into run records.
+# Version and git revision, baked into run records and `armtune --version`.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
   OUTPUT_VARIABLE ARMTUNE_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT ARMTUNE_GIT_REV)
   set(ARMTUNE_GIT_REV "unknown")
 endif()
-target_compile_definitions(armtune_toolkit PRIVATE
-  ARMTUNE_VERSION="${PROJECT_VERSION}" ARMTUNE_GIT_REV="${ARMTUNE_GIT_REV}")
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/armtune/version.hpp @ONLY)
 
-file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/toolkit/cli/*.cpp)
+# Dependencies point one way: config <- plants <- toolkit <- optimisers <- analysis <- cli.
+# toml++ is seen only by config/src, ODE only by plants/src (the headers forward-declare).
+armtune_add_module(config PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+target_include_directories(armtune_config PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/armtune/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armtune)
+armtune_add_module(plants PUBLIC armtune_config Eigen3::Eigen PRIVATE PkgConfig::ODE Threads::Threads)
+armtune_add_module(toolkit PUBLIC armtune_plants nlohmann_json::nlohmann_json)
+armtune_add_module(optimisers PUBLIC armtune_toolkit Threads::Threads PRIVATE NLopt::nlopt)
+armtune_add_module(analysis PUBLIC armtune_optimisers PRIVATE Ceres::ceres)
+
+add_library(armtune_all INTERFACE)
+add_library(armtune::armtune ALIAS armtune_all)
+set_target_properties(armtune_all PROPERTIES EXPORT_NAME armtune)
+target_link_libraries(armtune_all INTERFACE armtune_config armtune_plants armtune_toolkit armtune_optimisers armtune_analysis)
+
+# The command line: its own target, the only code that sees every module.
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(armtune_cli ${cli_srcs})
 set_target_properties(armtune_cli PROPERTIES OUTPUT_NAME armtune)
 target_link_libraries(armtune_cli PRIVATE armtune::armtune CLI11::CLI11 armtune_warnings)
 
-install(TARGETS armtune_plants armtune_toolkit armtune_optimisers armtune_analysis armtune_all
+install(TARGETS armtune_config armtune_plants armtune_toolkit armtune_optimisers armtune_analysis armtune_all
   EXPORT armtuneTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS armtune_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

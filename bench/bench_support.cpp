@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "armtune/toolkit/reference.hpp"
+#include "armtune/toolkit/readers/experiment_reader.hpp"
 
 namespace armtune::bench {
 

@@ -11,6 +11,7 @@
 #include "armtune/analysis/boundary_sweep.hpp"
 #include "armtune/toolkit/controller.hpp"
 #include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/readers/experiment_reader.hpp"
 
 namespace armtune {
 namespace {

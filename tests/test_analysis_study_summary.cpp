@@ -13,6 +13,7 @@
 
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/analysis/study_summary.hpp"
+#include "armtune/analysis/readers/study_reader.hpp"
 #include "cli_helpers.hpp"
 
 namespace armtune {

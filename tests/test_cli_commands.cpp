@@ -21,7 +21,7 @@
 
 #include "arm_fixtures.hpp"
 #include "cli_helpers.hpp"
-#include "armtune/plants/arm_loader.hpp"
+#include "armtune/plants/readers/arm_reader.hpp"
 #include "armtune/plants/dynamics.hpp"
 
 namespace armtune {

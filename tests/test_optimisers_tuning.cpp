@@ -8,6 +8,8 @@
 #include "armtune/optimisers/optimizer.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/tuning_cost.hpp"
+#include "armtune/optimisers/readers/tuning_reader.hpp"
+#include "armtune/toolkit/readers/experiment_reader.hpp"
 
 using namespace armtune;
 

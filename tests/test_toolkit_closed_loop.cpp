@@ -22,6 +22,7 @@
 #include "armtune/toolkit/cost_terms.hpp"
 #include "armtune/toolkit/experiment.hpp"
 #include "armtune/toolkit/run_record.hpp"
+#include "armtune/toolkit/readers/experiment_reader.hpp"
 
 namespace armtune {
 namespace {

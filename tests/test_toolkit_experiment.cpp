@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/readers/experiment_reader.hpp"
 
 namespace armtune {
 namespace {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/readers/experiment_reader.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 2) {

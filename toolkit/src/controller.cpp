@@ -5,6 +5,7 @@
 
 #include "armtune/plants/dynamics.hpp"
 #include "armtune/toolkit/boundary_layer.hpp"
+#include "armtune/toolkit/readers/controller_reader.hpp"
 
 namespace armtune {
 

@@ -29,17 +29,4 @@ void Reference::evaluate(double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eig
   }
 }
 
-Reference read_reference(const ConfigNode& node, int n) {
-  Eigen::VectorXd offset = node.vector("offset", n, Range::any());
-  std::vector<SineComponent> comps;
-  for (const ConfigNode& c : node.table_array("component")) {
-    SineComponent s;
-    s.amplitude = c.vector("amplitude", n, Range::any());
-    s.omega = c.vector("omega", n, Range::non_negative());
-    s.phase = c.vector("phase", n, Range::any());
-    comps.push_back(std::move(s));
-  }
-  return Reference(std::move(offset), std::move(comps));
-}
-
 }  // namespace armtune

@@ -9,15 +9,9 @@
 #include <fstream>
 #include <sstream>
 
-#include <ode/ode.h>
-#include <toml++/toml.h>
-
-#ifndef ARMTUNE_VERSION
-#define ARMTUNE_VERSION "unknown"
-#endif
-#ifndef ARMTUNE_GIT_REV
-#define ARMTUNE_GIT_REV "unknown"
-#endif
+#include "armtune/config/document.hpp"
+#include "armtune/plants/library_versions.hpp"
+#include "armtune/version.hpp"
 
 namespace armtune {
 
@@ -47,16 +41,12 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 
 nlohmann::json versions_json() {
   nlohmann::json v;
-  v["armtune"] = ARMTUNE_VERSION;
-  v["git_revision"] = ARMTUNE_GIT_REV;
+  v["armtune"] = kVersion;
+  v["git_revision"] = kGitRevision;
   v["compiler"] = std::string("g++ ") + __VERSION__;
-  v["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-               std::to_string(EIGEN_MINOR_VERSION);
-  char conf[512] = {0};
-  std::snprintf(conf, sizeof(conf), "%s", dGetConfiguration());
-  v["ode"] = std::string("0.16 (") + conf + ")";
-  v["tomlplusplus"] = std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." +
-                      std::to_string(TOML_LIB_PATCH);
+  v["eigen"] = eigen_library_version();
+  v["ode"] = ode_library_version();
+  v["tomlplusplus"] = toml_library_version();
   v["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                        std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
                        std::to_string(NLOHMANN_JSON_VERSION_PATCH);

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "armtune/plants/config_reader.hpp"
 
 namespace armtune {
 
@@ -33,13 +32,6 @@ struct SweepWeightsConfig {
 // throws std::invalid_argument listing the accepted names.
 std::string canonical_weight_name(const std::string& name);
 
-// Reads [study] (optimizers, runs, seed_base) from `node`; `doc` is the document the node
-// belongs to (string arrays are read from it); `default_seed`: seed_base when absent (the
-// config's `seed`). `optimizers` is an array of names or one comma-separated string. Throws
-// ConfigError naming file, key and allowed values.
-StudyConfig read_study(const ConfigNode& node, const ConfigDoc& doc, std::uint64_t default_seed);
-// Reads [sweep_weights] (weights, perturb, optimizer, runs, seed_base); as read_study.
-SweepWeightsConfig read_sweep_weights(const ConfigNode& node, const ConfigDoc& doc, std::uint64_t default_seed);
 
 // Splits "a, b,c" at commas, trimming blanks; empty items dropped.
 std::vector<std::string> split_list(const std::string& text);

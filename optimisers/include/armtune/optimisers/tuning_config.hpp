@@ -5,7 +5,6 @@
 #include <string>
 
 #include "armtune/optimisers/optimizer.hpp"
-#include "armtune/plants/config_reader.hpp"
 #include "armtune/toolkit/parameter_space.hpp"
 
 namespace armtune {
@@ -19,10 +18,6 @@ struct TuningConfig {
   ParameterSpace space;
 };
 
-// Reads [tuning] (law, optimizer, budget, iterations, stall_iterations, target, wall_seconds,
-// threads, early_termination, [tuning.aspso], [tuning.pso], [tuning.nlopt], [[tuning.parameter]])
-// for `law` on n joints. Throws ConfigError naming file, key and allowed range.
-TuningConfig read_tuning(const ConfigNode& node, int n);
 
 // Applies the command-line choices over a loaded config (empty/0 = keep); validates again.
 void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t budget, long threads);

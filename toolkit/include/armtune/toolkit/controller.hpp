@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "armtune/plants/arm_model.hpp"
-#include "armtune/plants/config_reader.hpp"
+#include "armtune/config/range.hpp"
 #include "armtune/toolkit/fractional.hpp"
 #include "armtune/toolkit/rbf_network.hpp"
 
@@ -39,9 +39,6 @@ struct ControllerSpec {
   FractionalSettings fractional;
 };
 
-// Reads [controllers.<law>] for an arm of n joints; validates every value (mu, alpha in (0,1),
-// delta, Phi > 0, gains >= 0 …). `horizon`: for the full-memory Grünwald–Letnikov buffer.
-ControllerSpec read_controller(const ConfigNode& node, const std::string& law, int n, double horizon);
 
 // Checks a spec (after tuned values were written into it); throws std::invalid_argument
 // naming the parameter and its range.

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "armtune/plants/config_reader.hpp"
+#include "armtune/config/range.hpp"
 #include "armtune/toolkit/controller.hpp"
 
 namespace armtune {
@@ -51,8 +51,5 @@ class ParameterSpace {
   std::vector<std::size_t> tuned_;  // indices into defs_
 };
 
-// Reads `[[parameter]]` entries (name, joint (0 = all, 1..n), lower, upper, scale = "linear" |
-// "log", tuned, value) of a [tuning] table. Throws ConfigError naming file and key.
-ParameterSpace read_parameter_space(const ConfigNode& node, const std::string& law, int n);
 
 }  // namespace armtune

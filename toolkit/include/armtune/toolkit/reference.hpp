@@ -7,7 +7,6 @@
 
 #include <Eigen/Core>
 
-#include "armtune/plants/config_reader.hpp"
 
 namespace armtune {
 
@@ -33,8 +32,5 @@ class Reference {
   Eigen::VectorXd offset_;
   std::vector<SineComponent> components_;
 };
-
-// Reads `offset` and `[[component]]` tables (amplitude, omega, phase: a number or n numbers).
-Reference read_reference(const ConfigNode& node, int n);
 
 }  // namespace armtune

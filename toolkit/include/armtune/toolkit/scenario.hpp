@@ -5,7 +5,6 @@
 #include <cstdint>
 
 #include "armtune/plants/arm_model.hpp"
-#include "armtune/plants/config_reader.hpp"
 #include "armtune/plants/plant.hpp"
 #include "armtune/toolkit/reference.hpp"
 
@@ -35,8 +34,5 @@ struct Scenario {
   std::vector<double> impact_times() const;
 };
 
-// Reads a [scenario] table for an arm of n joints. `plant_step`: the plant's internal step,
-// used to check that the control period is a whole multiple of it.
-Scenario read_scenario(const ConfigNode& node, int n, double plant_step);
 
 }  // namespace armtune

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "armtune/plants/arm_loader.hpp"
+#include "armtune/plants/readers/arm_reader.hpp"
 #include "armtune/plants/dynamics.hpp"
 #include "commands.hpp"
 

@@ -24,7 +24,7 @@
 #include "armtune/analysis/boundary_sweep.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
-#include "format.hpp"
+#include "armtune/config/format.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "format.hpp"
+#include "armtune/config/format.hpp"
 #include "plots.hpp"
 
 namespace armtune::cli {

@@ -1,4 +1,4 @@
-#include "armtune/plants/arm_loader.hpp"
+#include "armtune/plants/readers/arm_reader.hpp"
 
 #include <cmath>
 #include <sstream>

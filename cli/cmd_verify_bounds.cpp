@@ -24,10 +24,10 @@
 #include <vector>
 
 #include "armtune/analysis/bounds.hpp"
-#include "armtune/plants/config_reader.hpp"
+#include "armtune/config/config.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
-#include "format.hpp"
+#include "armtune/config/format.hpp"
 
 namespace armtune::cli {
 

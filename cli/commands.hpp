@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "armtune/config/config.hpp"
+
 namespace armtune::cli {
 
 // A sub-command's action returns the process exit code (0 ok; 2 bad input; others per command).

@@ -1,5 +1,5 @@
 // [study] and [sweep_weights] readers (SPEC §8). See study_config.hpp.
-#include "armtune/analysis/study_config.hpp"
+#include "armtune/analysis/readers/study_reader.hpp"
 
 #include <algorithm>
 #include <limits>

@@ -8,6 +8,7 @@
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/readers/experiment_reader.hpp"
 #include "commands.hpp"
 
 namespace armtune::cli {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "armtune/plants/arm_model.hpp"
-#include "armtune/plants/config_reader.hpp"
+#include "armtune/config/config.hpp"
 
 namespace armtune {
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "armtune/analysis/study_summary.hpp"
+#include "armtune/config/config.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
 

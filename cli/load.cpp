@@ -1,5 +1,9 @@
 #include "load.hpp"
 
+#include "armtune/analysis/readers/study_reader.hpp"
+#include "armtune/config/document.hpp"
+#include "armtune/optimisers/readers/tuning_reader.hpp"
+
 namespace armtune::cli {
 
 Loaded load_config(const ExperimentArgs& args) {

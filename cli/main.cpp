@@ -1,6 +1,7 @@
 #include <iostream>
 
-#include "armtune/plants/config_reader.hpp"
+#include "armtune/config/config.hpp"
+#include "armtune/version.hpp"
 #include "commands.hpp"
 
 namespace armtune::cli {
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   using namespace armtune::cli;
   CLI::App app{"armtune: simulate, tune and analyse sliding-mode controllers of robot arms"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("armtune 0.1.0"));
+  app.set_version_flag("--version", std::string("armtune ") + armtune::kVersion);
   Registry reg{&app, {}};
   register_dynamics(reg);
   register_simulate(reg);

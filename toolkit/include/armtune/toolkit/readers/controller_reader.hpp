@@ -1,0 +1,15 @@
+// Reader of a [controllers.<law>] table.
+#pragma once
+
+#include <string>
+
+#include "armtune/config/node.hpp"
+#include "armtune/toolkit/controller.hpp"
+
+namespace armtune {
+
+// Reads [controllers.<law>] for an arm of n joints; validates every value (mu, alpha in (0,1),
+// delta, Phi > 0, gains >= 0 …). `horizon`: for the full-memory Grünwald–Letnikov buffer.
+ControllerSpec read_controller(const ConfigNode& node, const std::string& law, int n, double horizon);
+
+}  // namespace armtune
