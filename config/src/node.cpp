@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -42,7 +43,9 @@ std::string ConfigNode::key_path(const std::string& key) const { return path_.em
 void ConfigNode::fail(const std::string& key, const std::string& message) const {
   std::string where = key.empty() ? path_ : key_path(key);
   std::string origin = doc_->overridden(where) ? " (set with --set)" : "";
-  throw ConfigError(file() + ": " + where + origin + ": " + message);
+  // "key = value: must be ..." when the message echoes the value, else "key: message".
+  const char* separator = message.rfind("= ", 0) == 0 ? " " : ": ";
+  throw ConfigError(file() + ": " + where + origin + separator + message);
 }
 
 const toml::node* ConfigNode::get(const std::string& key) const {
@@ -156,6 +159,32 @@ std::string ConfigNode::string(const std::string& key, const std::vector<std::st
 std::string ConfigNode::string_or(const std::string& key, const std::string& fallback,
                                   const std::vector<std::string>& allowed) const {
   return has(key) ? string(key, allowed) : fallback;
+}
+
+std::vector<std::string> ConfigNode::strings(const std::string& key, const std::vector<std::string>& allowed) const {
+  const toml::node* node = require(key, "an array of strings or a comma-separated string");
+  std::vector<std::string> out;
+  auto check = [&](const std::string& name, const std::string& where, const std::string& shown) {
+    if (allowed.empty() || std::find(allowed.begin(), allowed.end(), name) != allowed.end()) return;
+    fail(where, shown + "must be one of " + join(allowed));
+  };
+  if (node->is_string()) {
+    const std::string text = node->value_or(std::string());
+    out = split_list(text);
+    for (const std::string& name : out) check(name, key, "= \"" + text + "\": \"" + name + "\" ");
+  } else if (node->is_array()) {
+    const toml::array& arr = *node->as_array();
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const std::string where = key + "[" + std::to_string(i) + "]";
+      if (!arr[i].is_string()) fail(where, "must be a string, got " + describe_node(arr[i]));
+      out.push_back(arr[i].value_or(std::string()));
+      check(out.back(), where, "= \"" + out.back() + "\": ");
+    }
+  } else {
+    fail(key, "must be an array of strings or a comma-separated string, got " + describe_node(*node));
+  }
+  if (out.empty()) fail(key, "is empty: must name at least one");
+  return out;
 }
 
 Eigen::VectorXd ConfigNode::vector(const std::string& key, int n, const Range& range) const {

@@ -9,6 +9,7 @@ namespace armtune {
 Range Range::any() { return Range{}; }
 Range Range::open(double lo, double hi) { return Range{lo, hi, true, true}; }
 Range Range::closed(double lo, double hi) { return Range{lo, hi, false, false}; }
+Range Range::open_closed(double lo, double hi) { return Range{lo, hi, true, false}; }
 Range Range::positive() { return Range{0.0, 1e308, true, false}; }
 Range Range::non_negative() { return Range{0.0, 1e308, false, false}; }
 Range Range::at_least(double lo) { return Range{lo, 1e308, false, false}; }

@@ -49,6 +49,10 @@ class ConfigNode {
   std::string string(const std::string& key, const std::vector<std::string>& allowed = {}) const;
   std::string string_or(const std::string& key, const std::string& fallback,
                         const std::vector<std::string>& allowed = {}) const;
+  // A non-empty list of names: an array of strings, or one string of comma-separated names (the
+  // form --set passes: --set study.optimizers=aspso,pso). With `allowed` given, each name must be
+  // one of them.
+  std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& allowed = {}) const;
   // A per-joint vector of length n: an array of n numbers, or one number broadcast to all n.
   Eigen::VectorXd vector(const std::string& key, int n, const Range& range) const;
   // An array of numbers of any length within [min_len, max_len].

@@ -12,8 +12,9 @@ struct Range {
   static Range any();
   static Range open(double lo, double hi);
   static Range closed(double lo, double hi);
-  static Range positive();      // (0, inf)
-  static Range non_negative();  // [0, inf)
+  static Range open_closed(double lo, double hi);  // (lo, hi]
+  static Range positive();                         // (0, inf)
+  static Range non_negative();                     // [0, inf)
   static Range at_least(double lo);
   bool contains(double x) const;  // false for a non-finite x
   std::string describe() const;   // e.g. "in (0, 1)", "> 0", ">= 0"
