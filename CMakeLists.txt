@@ -67,7 +67,7 @@ armtune_add_module(config PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplu
 target_include_directories(armtune_config PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/armtune/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armtune)
 armtune_add_module(plants PUBLIC armtune_config Eigen3::Eigen PRIVATE PkgConfig::ODE Threads::Threads)
-armtune_add_module(toolkit PUBLIC armtune_plants nlohmann_json::nlohmann_json)
+armtune_add_module(toolkit PUBLIC armtune_plants nlohmann_json::nlohmann_json Threads::Threads)
 armtune_add_module(optimisers PUBLIC armtune_toolkit Threads::Threads PRIVATE NLopt::nlopt)
 armtune_add_module(analysis PUBLIC armtune_optimisers PRIVATE Ceres::ceres)
 

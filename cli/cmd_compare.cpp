@@ -1,12 +1,13 @@
 // armtune compare: ITSMC, ST-ITSMC, hand-set RBF-IITSMC (and the tuned RBF-IITSMC when --params
 // is given) on the same scenario; the paper's Table 3 and chattering amplitudes (issue 3).
+#include <chrono>
 #include <cstdio>
-#include <future>
 #include <iostream>
+#include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
 #include "load.hpp"
@@ -87,30 +88,23 @@ int run_compare(const CompareOptions& o) {
     res.push_back({s, load_config(a).x, {}, 0.0});
   }
   const int n = res.front().x.nominal.dof();
-  const unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads)
-                                         : std::max(1u, std::thread::hardware_concurrency());
+  if (o.threads < 0) throw ConfigError("--threads = " + std::to_string(o.threads) + ": must be >= 0 (0 = every core)");
+  ParallelRunner runner(resolve_threads(static_cast<std::size_t>(o.threads), res.size()));
   Progress all("compare " + std::to_string(res.size()) + " schemes on the " + res.front().x.plant.kind + " plant");
-  std::size_t next = 0, finished = 0;
-  while (next < res.size()) {
-    std::vector<std::future<void>> batch;
-    for (unsigned t = 0; t < threads && next < res.size(); ++t, ++next) {
-      SchemeResult* s = &res[next];
-      batch.push_back(std::async(std::launch::async, [s] {
-        ClosedLoop loop = s->x.make_loop();
-        RunOptions ro;
-        ro.record = true;
-        ro.decimation = s->x.decimation;
-        const auto t0 = std::chrono::steady_clock::now();
-        s->r = loop.run(s->x.selected(), ro);
-        s->wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      }));
-    }
-    for (auto& f : batch) {
-      f.get();
-      ++finished;
-      all.update(static_cast<double>(finished) / static_cast<double>(res.size()));
-    }
-  }
+  std::size_t finished = 0;
+  std::mutex mutex;
+  runner.run(res.size(), [&](std::size_t i, std::size_t) {
+    SchemeResult& s = res[i];
+    ClosedLoop loop = s.x.make_loop();
+    RunOptions ro;
+    ro.record = true;
+    ro.decimation = s.x.decimation;
+    const auto t0 = std::chrono::steady_clock::now();
+    s.r = loop.run(s.x.selected(), ro);
+    s.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard<std::mutex> lock(mutex);
+    all.update(static_cast<double>(++finished) / static_cast<double>(res.size()));
+  });
   all.done();
 
   std::string csv = "scheme,joint,mae_ss,chatter_pp,recovery_time\n";
@@ -166,7 +160,7 @@ void register_compare(Registry& r) {
       ->check(CLI::IsMember({"analytic", "ode"}));
   sub->add_option("--params", o->x.params, "Tuned RBF-IITSMC parameters (best_params.toml of `armtune tune`)");
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
-  sub->add_option("--threads", o->threads, "Schemes run in parallel (default: all cores)");
+  sub->add_option("--threads", o->threads, "Schemes run in parallel (default 0: every core)");
   sub->add_flag("--plots", o->plots, "Write PNG figures: tracking, errors, torques, MAE bars (paper Figs. 5-8)");
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_compare(*o); });

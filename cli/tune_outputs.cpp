@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
-#include <thread>
 
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "armtune/toolkit/tuning_cost.hpp"
 #include "progress.hpp"
@@ -56,7 +56,7 @@ nlohmann::json settings_json(const TuningConfig& t) {
 TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, bool progress,
                 const std::string& progress_label) {
   TuneResult res;
-  res.threads = t.threads > 0 ? t.threads : std::max(1u, std::thread::hardware_concurrency());
+  res.threads = resolve_threads(t.threads);
   TuningCost cost(x, t.space, res.threads);
   OptimizerSettings settings = t.settings;
   settings.aspso.threads = res.threads;

@@ -1,26 +1,20 @@
 #include "armtune/analysis/boundary_sweep.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
+#include <optional>
 
+#include "armtune/config/format.hpp"
 #include "armtune/toolkit/controller.hpp"
+#include "armtune/toolkit/parallel.hpp"
 
 namespace armtune {
 
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // The spec of point k: the chosen spec with the swept width scaled by m.
 ControllerSpec point_spec(const ControllerSpec& base, const std::string& param, const std::vector<double>& chosen,
@@ -48,7 +42,7 @@ void validate(const BoundarySweepSettings& s) {
   if (s.param != "delta" && s.param != "Phi")
     throw std::invalid_argument("sweep param must be delta or Phi, got '" + s.param + "'");
   if (!(std::isfinite(s.span) && s.span > 1.0))
-    throw std::invalid_argument("sweep span must be finite and > 1, got " + num(s.span));
+    throw std::invalid_argument("sweep span must be finite and > 1, got " + format_g(s.span, 6));
   if (s.points < 3) throw std::invalid_argument("sweep points must be >= 3, got " + std::to_string(s.points));
   if (s.threads < 0) throw std::invalid_argument("sweep threads must be >= 0, got " + std::to_string(s.threads));
 }
@@ -94,44 +88,30 @@ BoundarySweep run_boundary_sweep(const Experiment& x, const BoundarySweepSetting
     for (int j = 0; j < n; ++j) p.value.push_back(m[k] * out.chosen[static_cast<std::size_t>(j)]);
   }
 
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t threads = std::min<std::size_t>(m.size(), s.threads > 0 ? static_cast<std::size_t>(s.threads) : hw);
-  out.threads_used = static_cast<int>(threads);
+  ParallelRunner runner(resolve_threads(static_cast<std::size_t>(s.threads), m.size()));
+  out.threads_used = static_cast<int>(runner.workers());
 
-  std::atomic<std::size_t> next{0};
+  // One closed loop per worker, built on the worker's first point (a plant is not shared).
+  std::vector<std::optional<ClosedLoop>> loops(runner.workers());
+  RunOptions ro;
+  ro.record = true;
+  ro.decimation = std::max(1, x.decimation);
   std::size_t done = 0;
   std::mutex mutex;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    try {
-      ClosedLoop loop = x.make_loop();
-      RunOptions ro;
-      ro.record = true;
-      ro.decimation = std::max(1, x.decimation);
-      for (std::size_t k = next++; k < m.size(); k = next++) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const RunResult r = loop.run(specs[k], ro);
-        BoundarySweepPoint& p = out.points[k];
-        p.status = r.status;
-        p.reason = r.reason;
-        p.J = r.J;
-        p.metrics = r.metrics;
-        p.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::lock_guard<std::mutex> lock(mutex);
-        ++done;
-        if (progress) progress(done, m.size());
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!failure) failure = std::current_exception();
-      next = m.size();  // stop the other workers at their next point
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  runner.run(m.size(), [&](std::size_t k, std::size_t worker) {
+    if (!loops[worker]) loops[worker].emplace(x.make_loop());
+    const auto t0 = std::chrono::steady_clock::now();
+    const RunResult r = loops[worker]->run(specs[k], ro);
+    BoundarySweepPoint& p = out.points[k];
+    p.status = r.status;
+    p.reason = r.reason;
+    p.J = r.J;
+    p.metrics = r.metrics;
+    p.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard<std::mutex> lock(mutex);
+    ++done;
+    if (progress) progress(done, m.size());
+  });
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "armtune/config/format.hpp"
 #include "armtune/optimisers/aspso.hpp"
 #include "armtune/optimisers/nlopt_optimizer.hpp"
 #include "armtune/optimisers/pso.hpp"
@@ -29,10 +30,7 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& name,
     if (name == known && name.rfind("nlopt:", 0) == 0)
       return std::make_unique<NloptOptimizer>(name.substr(6), settings.nlopt);
   }
-  std::string allowed;
-  for (const std::string& known : optimizer_names())
-    allowed += (allowed.empty() ? "" : ", ") + known;
-  throw std::invalid_argument("unknown optimiser \"" + name + "\" (allowed: " + allowed + ")");
+  throw std::invalid_argument("unknown optimiser \"" + name + "\" (allowed: " + join(optimizer_names()) + ")");
 }
 
 }  // namespace armtune

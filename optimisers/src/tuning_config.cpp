@@ -4,17 +4,16 @@
 #include <limits>
 
 #include "armtune/config/error.hpp"
+#include "armtune/config/format.hpp"
+#include "armtune/toolkit/parallel.hpp"
 
 namespace armtune {
 
 void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t budget, long threads) {
   if (!optimizer.empty()) {
     const std::vector<std::string> names = optimizer_names();
-    if (std::find(names.begin(), names.end(), optimizer) == names.end()) {
-      std::string allowed;
-      for (const auto& s : names) allowed += (allowed.empty() ? "" : ", ") + s;
-      throw ConfigError("--optimizer " + optimizer + ": must be one of " + allowed);
-    }
+    if (std::find(names.begin(), names.end(), optimizer) == names.end())
+      throw ConfigError("--optimizer " + optimizer + ": must be one of " + join(names));
     t.optimizer = optimizer;
   }
   if (budget > 0) {
@@ -22,7 +21,9 @@ void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t 
     t.stop.max_evaluations = budget;
     t.stop.max_iterations = std::numeric_limits<std::size_t>::max();
   }
-  if (threads < 0) throw ConfigError("--threads must be >= 0 (0 = every core)");
+  if (threads < 0 || threads > static_cast<long>(kMaxThreads))
+    throw ConfigError("--threads = " + std::to_string(threads) + ": must be in [0, " + std::to_string(kMaxThreads) +
+                      "] (0 = every core)");
   if (threads > 0) t.threads = static_cast<std::size_t>(threads);
 }
 

@@ -19,12 +19,6 @@ const std::vector<std::pair<std::string, std::string>> kWeightAliases = {
 // "what: " when `what` is given, so the config readers can let ConfigNode::fail name the key.
 std::string prefix(const std::string& what) { return what.empty() ? std::string() : what + ": "; }
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 // A list of strings at `key` of `node`: a TOML array of strings or one comma-separated string.
 // ConfigNode reads numbers and single strings only, so the array is taken from the document's
 // JSON form at the node's path; the key is marked as read.
@@ -62,20 +56,6 @@ std::string canonical_weight_name(const std::string& name) {
     if (alias == name) return canonical;
   throw std::invalid_argument("unknown cost weight '" + name +
                               "': must be one of w_ss (w1), w_tv (w2), w_os (w3), w_ts (w4)");
-}
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t comma = text.find(',', start);
-    if (comma == std::string::npos) comma = text.size();
-    std::string item = text.substr(start, comma - start);
-    const std::size_t a = item.find_first_not_of(" \t"), b = item.find_last_not_of(" \t");
-    if (a != std::string::npos) out.push_back(item.substr(a, b - a + 1));
-    start = comma + 1;
-  }
-  return out;
 }
 
 void validate_optimizer_list(const std::vector<std::string>& names, const std::string& what) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/readers/parameter_space_reader.hpp"
 
 namespace armtune {
@@ -39,7 +40,7 @@ TuningConfig read_tuning(const ConfigNode& node, int n) {
   t.stop.target_value =
       node.has("target") ? node.number("target", Range::any()) : -std::numeric_limits<double>::infinity();
   t.stop.max_wall_seconds = node.number("wall_seconds", Range::non_negative());
-  t.threads = size_value(node, "threads", 0, 4096);
+  t.threads = size_value(node, "threads", 0, static_cast<long>(kMaxThreads));
   const bool early = node.boolean("early_termination");
 
   const ConfigNode a = node.child("aspso");

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "armtune/config/format.hpp"  // split_list, for names given as one string
 
 namespace armtune {
 
@@ -33,8 +34,6 @@ struct SweepWeightsConfig {
 std::string canonical_weight_name(const std::string& name);
 
 
-// Splits "a, b,c" at commas, trimming blanks; empty items dropped.
-std::vector<std::string> split_list(const std::string& text);
 // Checks a list of optimiser names (known, no repeats, not empty); `what` names the source in
 // the message (e.g. "--optimizers"; empty: no prefix). Throws std::invalid_argument.
 void validate_optimizer_list(const std::vector<std::string>& names, const std::string& what);
