@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "armtune/toolkit/run_record.hpp"
+#include "field_json.hpp"
 #include "tune_outputs.hpp"
 
 namespace armtune::cli {
@@ -76,9 +77,7 @@ nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nl
   s["config"] = config;
   s["plant"] = x.plant.kind;
   s["max_evaluations"] = t.stop.max_evaluations;
-  s["max_iterations"] = t.stop.max_iterations == std::numeric_limits<std::size_t>::max()
-                            ? nlohmann::json(nullptr)
-                            : nlohmann::json(t.stop.max_iterations);
+  s["max_iterations"] = fields_json(stop_fields(), t.stop)["max_iterations"];  // null: no cap
   for (auto it = extra.begin(); it != extra.end(); ++it) s[it.key()] = it.value();
   return s;
 }

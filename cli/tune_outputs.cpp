@@ -7,6 +7,7 @@
 #include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "armtune/toolkit/tuning_cost.hpp"
+#include "field_json.hpp"
 #include "progress.hpp"
 
 namespace armtune::cli {
@@ -24,26 +25,10 @@ std::string fmt17(double v) {
 nlohmann::json settings_json(const TuningConfig& t) {
   nlohmann::json j;
   j["optimizer"] = t.optimizer;
-  j["stop"] = {{"max_evaluations", t.stop.max_evaluations},
-               {"max_iterations", t.stop.max_iterations == std::numeric_limits<std::size_t>::max()
-                                      ? nlohmann::json(nullptr)
-                                      : nlohmann::json(t.stop.max_iterations)},
-               {"stall_iterations", t.stop.stall_iterations},
-               {"max_wall_seconds", t.stop.max_wall_seconds}};
-  const AspsoSettings& a = t.settings.aspso;
-  j["aspso"] = {{"swarm_size", a.swarm_size}, {"theta_hi", a.theta_hi},   {"theta_lo", a.theta_lo},
-                {"c_max", a.c_max},           {"w_min", a.w_min},         {"w_max", a.w_max},
-                {"c1_min", a.c1_min},         {"c1_max", a.c1_max},       {"c2_min", a.c2_min},
-                {"c2_max", a.c2_max},         {"mutate_fraction", a.mutate_fraction},
-                {"de_F", a.de_F},             {"velocity_clamp", a.velocity_clamp},
-                {"bound_handling", a.bound_handling}, {"early_termination", a.early_termination}};
-  const PsoSettings& p = t.settings.pso;
-  j["pso"] = {{"swarm_size", p.swarm_size}, {"w_start", p.w_start}, {"w_end", p.w_end}, {"c1", p.c1},
-              {"c2", p.c2}, {"velocity_clamp", p.velocity_clamp}, {"bound_handling", p.bound_handling},
-              {"early_termination", p.early_termination}};
-  const NloptSettings& n = t.settings.nlopt;
-  j["nlopt"] = {{"record_every", n.record_every}, {"population", n.population}, {"local_maxeval", n.local_maxeval},
-                {"local_xtol_rel", n.local_xtol_rel}};
+  j["stop"] = fields_json(stop_fields(), t.stop);
+  j["aspso"] = fields_json(aspso_fields(), t.settings.aspso);
+  j["pso"] = fields_json(pso_fields(), t.settings.pso);
+  j["nlopt"] = fields_json(nlopt_fields(), t.settings.nlopt);
   nlohmann::json space = nlohmann::json::array();
   for (const ParameterDef& d : t.space.definitions())
     space.push_back({{"name", d.label()}, {"tuned", d.tuned}, {"lower", d.lower}, {"upper", d.upper},

@@ -68,7 +68,14 @@ TEST(OptimiserSettings, AspsoBadValuesNameTheField) {
   expect_aspso_rejects([](AspsoSettings& a) { a.mutate_fraction = 1.2; }, "aspso.mutate_fraction");
   expect_aspso_rejects([](AspsoSettings& a) { a.de_F = 0.0; }, "aspso.de_F");
   expect_aspso_rejects([](AspsoSettings& a) { a.velocity_clamp = 0.0; }, "aspso.velocity_clamp");
-  expect_aspso_rejects([](AspsoSettings& a) { a.bound_handling = "wrap"; }, "aspso.bound_handling");
+  // Outside the enum's table (only a cast can make one): rejected like any bad value.
+  expect_aspso_rejects([](AspsoSettings& a) { a.bound_handling = static_cast<BoundHandling>(7); },
+                       "aspso.bound_handling");
+  BoundHandling h = BoundHandling::clamp;
+  EXPECT_FALSE(string_to_bound_handling("wrap", &h));
+  EXPECT_TRUE(string_to_bound_handling("reflect", &h));
+  EXPECT_EQ(h, BoundHandling::reflect);
+  EXPECT_STREQ(to_string(BoundHandling::clamp), "clamp");
 }
 
 TEST(OptimiserSettings, PsoNloptAndStopBadValuesNameTheField) {
@@ -83,7 +90,7 @@ TEST(OptimiserSettings, PsoNloptAndStopBadValuesNameTheField) {
     s.pso.c2 = -2.0;
     expect_rejects([&] { make_optimizer("pso", s); }, "pso.c2");
     s = OptimizerSettings{};
-    s.pso.bound_handling = "";
+    s.pso.bound_handling = static_cast<BoundHandling>(-1);
     expect_rejects([&] { make_optimizer("pso", s); }, "pso.bound_handling");
   }
   {

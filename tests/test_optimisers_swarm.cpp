@@ -160,7 +160,7 @@ TEST(PsoPieces, InertiaFallsLinearly) {
 // ---------------------------------------------------------------- whole runs
 
 TEST(SwarmRuns, RecordsAreConsistentAndBudgetIsExact) {
-  for (const std::string bounds : {"clamp", "reflect"}) {
+  for (const BoundHandling bounds : {BoundHandling::clamp, BoundHandling::reflect}) {
     AspsoSettings s;
     s.bound_handling = bounds;
     s.threads = 1;
@@ -170,7 +170,7 @@ TEST(SwarmRuns, RecordsAreConsistentAndBudgetIsExact) {
     EXPECT_EQ(f.calls(), evals);
     EXPECT_EQ(r.evaluations, evals);
     EXPECT_EQ(r.stop_reason, "max_evaluations");
-    EXPECT_FALSE(f.out_of_box()) << bounds;
+    EXPECT_FALSE(f.out_of_box()) << to_string(bounds);
     ASSERT_EQ(r.log.size(), r.iterations + 1);
     EXPECT_EQ(r.iterations, 16u);  // 60 + 15·60 = 960: 15 full moves, then one of 40
     EXPECT_EQ(r.log.back().evaluations, evals);

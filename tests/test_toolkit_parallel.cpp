@@ -64,7 +64,9 @@ TEST(Parallel, ResultsByIndexAtAnyWorkerCount) {
       total += per_worker[w];
     }
     EXPECT_EQ(total, 4 * n);
-    EXPECT_EQ(ids[0].count(std::this_thread::get_id()), 1u);  // the caller is worker 0
+    // The caller is worker 0 (it may get no index when the pool threads take them all).
+    EXPECT_TRUE(ids[0].empty() || ids[0].count(std::this_thread::get_id()) == 1u);
+    if (workers == 1) EXPECT_EQ(per_worker[0], 4 * n);
     runner.run(0, [](std::size_t, std::size_t) { ADD_FAILURE() << "a job of an empty run"; });
   }
 }

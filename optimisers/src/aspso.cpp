@@ -29,20 +29,10 @@ SwarmCoefficients aspso_coefficients(double d_hat, const AspsoSettings& s) {
           s.c2_max - (s.c2_max - s.c2_min) * d_hat};
 }
 
-AspsoOptimizer::AspsoOptimizer(const AspsoSettings& settings) : settings_(settings) {
-  settings_.validate();
-}
+AspsoOptimizer::AspsoOptimizer(const AspsoSettings& settings) : settings_(settings) { settings_.validate(); }
 
-OptimizationResult AspsoOptimizer::minimize(const Objective& objective, const StopCriteria& stop,
-                                            std::uint64_t seed, const IterationCallback& cb) {
-  SwarmConfig config;
-  config.swarm_size = settings_.swarm_size;
-  config.velocity_clamp = settings_.velocity_clamp;
-  config.bound_handling = parse_bound_handling(settings_.bound_handling, "aspso.bound_handling");
-  config.early_termination = settings_.early_termination;
-  config.threads = settings_.threads;
-  config.mutate_fraction = settings_.mutate_fraction;
-  config.de_F = settings_.de_F;
+OptimizationResult AspsoOptimizer::minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                                            const IterationCallback& cb) {
   const AspsoSettings s = settings_;
   auto planner = [s](const SwarmStatus& status) {
     const SwarmState state = aspso_state(status.diversity, status.stall_count, s);
@@ -55,7 +45,7 @@ OptimizationResult AspsoOptimizer::minimize(const Objective& objective, const St
     move.mutate = state == SwarmState::stagnation;
     return move;
   };
-  return run_swarm(objective, stop, seed, cb, config, planner);
+  return run_swarm(objective, stop, seed, cb, settings_, planner, DeMutation{s.mutate_fraction, s.de_F});
 }
 
 }  // namespace armtune

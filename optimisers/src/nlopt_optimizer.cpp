@@ -1,7 +1,6 @@
 #include "armtune/optimisers/nlopt_optimizer.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -11,17 +10,13 @@
 #include <stdexcept>
 #include <vector>
 
+#include "armtune/config/enum_table.hpp"
+#include "armtune/config/format.hpp"
 #include "armtune/optimisers/swarm_core.hpp"
 
 namespace armtune {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // NLopt's random generator is shared; see the header.
 std::mutex& nlopt_rng_mutex() {
@@ -29,15 +24,22 @@ std::mutex& nlopt_rng_mutex() {
   return m;
 }
 
+// The one table of NLopt algorithm names (optimizer_names() lists them with "nlopt:").
+const EnumTable<nlopt::algorithm>& algorithms() {
+  static const EnumTable<nlopt::algorithm> table{{nlopt::GN_DIRECT_L, "GN_DIRECT_L"},
+                                                 {nlopt::GN_CRS2_LM, "GN_CRS2_LM"},
+                                                 {nlopt::GN_ISRES, "GN_ISRES"},
+                                                 {nlopt::GN_ESCH, "GN_ESCH"},
+                                                 {nlopt::GN_MLSL_LDS, "GN_MLSL_LDS"}};
+  return table;
+}
+
 nlopt::algorithm parse_algorithm(const std::string& name) {
-  if (name == "GN_DIRECT_L") return nlopt::GN_DIRECT_L;
-  if (name == "GN_CRS2_LM") return nlopt::GN_CRS2_LM;
-  if (name == "GN_ISRES") return nlopt::GN_ISRES;
-  if (name == "GN_ESCH") return nlopt::GN_ESCH;
-  if (name == "GN_MLSL_LDS") return nlopt::GN_MLSL_LDS;
-  throw std::invalid_argument("unknown NLopt algorithm \"" + name +
-                              "\" (allowed: GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, GN_ESCH, "
-                              "GN_MLSL_LDS)");
+  nlopt::algorithm a = nlopt::GN_DIRECT_L;
+  if (!algorithms().from_string(name, &a))
+    throw std::invalid_argument("unknown NLopt algorithm \"" + name + "\" (allowed: " + join(algorithms().names()) +
+                                ")");
+  return a;
 }
 
 // Everything the NLopt callback touches during one run.
@@ -47,8 +49,7 @@ struct Run {
   const IterationCallback* cb = nullptr;
   nlopt::opt* opt = nullptr;
   std::size_t record_every = 1;
-  Clock::time_point start;
-  bool wall_limit = false;
+  RunClock clock;
 
   std::vector<double> x;  // the point handed to the objective, clipped to [0,1]
   OptimizationResult* result = nullptr;
@@ -66,7 +67,7 @@ struct Run {
     rec.evaluations = result->evaluations;
     rec.best = result->best_value;
     rec.mean = block_sum / static_cast<double>(block_count);
-    rec.wall_seconds = seconds_since(start);
+    rec.wall_seconds = clock.seconds();
     block_sum = 0.0;
     block_count = 0;
     if (rec.iteration > 0) no_improve = rec.best < best_at_last_record ? 0 : no_improve + 1;
@@ -75,15 +76,11 @@ struct Run {
     if (*cb) (*cb)(result->log.back());
   }
 
+  // A pseudo-iteration is complete when its record has just been written.
   const char* check_stop() const {
-    if (result->best_value <= stop->target_value) return "target";
-    if (result->evaluations >= stop->max_evaluations) return "max_evaluations";
     const std::size_t iterations = result->log.empty() ? 0 : result->log.size() - 1;
-    if (block_count == 0 && !result->log.empty() && iterations >= stop->max_iterations)
-      return "max_iterations";
-    if (stop->stall_iterations > 0 && no_improve >= stop->stall_iterations) return "stall";
-    if (wall_limit && seconds_since(start) >= stop->max_wall_seconds) return "wall_time";
-    return nullptr;
+    const bool complete = block_count == 0 && !result->log.empty();
+    return reached_stop(*stop, {result->best_value, result->evaluations, iterations, complete, no_improve}, clock);
   }
 
   double call(const double* xin) {
@@ -95,8 +92,7 @@ struct Run {
     }
     try {
       for (std::size_t k = 0; k < x.size(); ++k) x[k] = std::clamp(xin[k], 0.0, 1.0);
-      const Evaluation e =
-          objective->evaluate(x.data(), std::numeric_limits<double>::infinity(), 0);
+      const Evaluation e = objective->evaluate(x.data(), std::numeric_limits<double>::infinity(), 0);
       ++result->evaluations;
       if (e.value < result->best_value) {
         result->best_value = e.value;
@@ -120,9 +116,7 @@ struct Run {
   }
 };
 
-double nlopt_callback(unsigned, const double* x, double*, void* data) {
-  return static_cast<Run*>(data)->call(x);
-}
+double nlopt_callback(unsigned, const double* x, double*, void* data) { return static_cast<Run*>(data)->call(x); }
 
 const char* reason_of(nlopt::result r) {
   switch (r) {
@@ -143,14 +137,16 @@ const char* reason_of(nlopt::result r) {
 
 }  // namespace
 
+std::vector<std::string> nlopt_algorithm_names() { return algorithms().names(); }
+
 NloptOptimizer::NloptOptimizer(const std::string& algorithm, const NloptSettings& settings)
     : algorithm_(algorithm), settings_(settings) {
   parse_algorithm(algorithm_);
   settings_.validate();
 }
 
-OptimizationResult NloptOptimizer::minimize(const Objective& objective, const StopCriteria& stop,
-                                            std::uint64_t seed, const IterationCallback& cb) {
+OptimizationResult NloptOptimizer::minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                                            const IterationCallback& cb) {
   stop.validate();
   const std::size_t d = objective.dimension();
   if (d == 0) throw std::invalid_argument("objective dimension must be >= 1");
@@ -163,8 +159,6 @@ OptimizationResult NloptOptimizer::minimize(const Objective& objective, const St
   run.stop = &stop;
   run.cb = &cb;
   run.record_every = settings_.record_every;
-  run.start = Clock::now();
-  run.wall_limit = stop.max_wall_seconds > 0.0 && std::isfinite(stop.max_wall_seconds);
   run.x.assign(d, 0.5);
   run.result = &result;
 
@@ -175,12 +169,10 @@ OptimizationResult NloptOptimizer::minimize(const Objective& objective, const St
   opt.set_upper_bounds(std::vector<double>(d, 1.0));
   opt.set_min_objective(nlopt_callback, &run);
   // NLopt takes an int budget; beyond that our own guard in Run::call still holds.
-  opt.set_maxeval(static_cast<int>(
-      std::min<std::size_t>(stop.max_evaluations, std::numeric_limits<int>::max())));
-  if (run.wall_limit) opt.set_maxtime(stop.max_wall_seconds);
+  opt.set_maxeval(static_cast<int>(std::min<std::size_t>(stop.max_evaluations, std::numeric_limits<int>::max())));
+  if (stop.wall_limited()) opt.set_maxtime(stop.max_wall_seconds);
   const nlopt::algorithm algo = parse_algorithm(algorithm_);
-  if (settings_.population > 0 &&
-      (algo == nlopt::GN_CRS2_LM || algo == nlopt::GN_ISRES || algo == nlopt::GN_ESCH)) {
+  if (settings_.population > 0 && (algo == nlopt::GN_CRS2_LM || algo == nlopt::GN_ISRES || algo == nlopt::GN_ESCH)) {
     opt.set_population(static_cast<unsigned>(settings_.population));
   }
   if (algo == nlopt::GN_MLSL_LDS) {
@@ -188,11 +180,10 @@ OptimizationResult NloptOptimizer::minimize(const Objective& objective, const St
     local.set_lower_bounds(std::vector<double>(d, 0.0));
     local.set_upper_bounds(std::vector<double>(d, 1.0));
     local.set_xtol_rel(settings_.local_xtol_rel);
-    const std::size_t local_maxeval =
-        settings_.local_maxeval > 0 ? settings_.local_maxeval
-                                    : std::max<std::size_t>(4 * (d + 1), stop.max_evaluations / 10);
-    local.set_maxeval(
-        static_cast<int>(std::min<std::size_t>(local_maxeval, std::numeric_limits<int>::max())));
+    const std::size_t local_maxeval = settings_.local_maxeval > 0
+                                          ? settings_.local_maxeval
+                                          : std::max<std::size_t>(4 * (d + 1), stop.max_evaluations / 10);
+    local.set_maxeval(static_cast<int>(std::min<std::size_t>(local_maxeval, std::numeric_limits<int>::max())));
     opt.set_local_optimizer(local);
   }
 
@@ -214,7 +205,7 @@ OptimizationResult NloptOptimizer::minimize(const Objective& objective, const St
     } catch (...) {
       if (!run.error) {
         result.stop_reason = "exception";
-        result.wall_seconds = seconds_since(run.start);
+        result.wall_seconds = run.clock.seconds();
         throw;
       }
     }
@@ -224,14 +215,14 @@ OptimizationResult NloptOptimizer::minimize(const Objective& objective, const St
   if (run.error) {
     result.stop_reason = "exception";
     result.iterations = result.log.empty() ? 0 : result.log.size() - 1;
-    result.wall_seconds = seconds_since(run.start);
+    result.wall_seconds = run.clock.seconds();
     std::rethrow_exception(run.error);
   }
   if (run.block_count > 0) run.emit_record();
   result.iterations = result.log.empty() ? 0 : result.log.size() - 1;
   result.stop_reason = reason;
   if (result.best_value <= stop.target_value) result.stop_reason = "target";
-  result.wall_seconds = seconds_since(run.start);
+  result.wall_seconds = run.clock.seconds();
   return result;
 }
 

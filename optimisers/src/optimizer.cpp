@@ -1,6 +1,5 @@
 #include "armtune/optimisers/optimizer.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
 #include "armtune/config/format.hpp"
@@ -10,20 +9,22 @@
 
 namespace armtune {
 
-void StopCriteria::validate() const {
-  if (max_evaluations < 1) throw std::invalid_argument("stop.max_evaluations must be >= 1");
-  if (std::isnan(target_value)) throw std::invalid_argument("stop.target_value must not be NaN");
-  if (!(max_wall_seconds >= 0.0))
-    throw std::invalid_argument("stop.max_wall_seconds must be >= 0 (0 or inf = off)");
+const char* reached_stop(const StopCriteria& stop, const RunProgress& now, const RunClock& clock) {
+  if (now.best <= stop.target_value) return "target";
+  if (now.evaluations >= stop.max_evaluations) return "max_evaluations";
+  if (now.iteration_complete && now.iterations >= stop.max_iterations) return "max_iterations";
+  if (stop.stall_iterations > 0 && now.stalled >= stop.stall_iterations) return "stall";
+  if (stop.wall_limited() && clock.seconds() >= stop.max_wall_seconds) return "wall_time";
+  return nullptr;
 }
 
 std::vector<std::string> optimizer_names() {
-  return {"aspso",          "pso",           "nlopt:GN_DIRECT_L", "nlopt:GN_CRS2_LM",
-          "nlopt:GN_ISRES", "nlopt:GN_ESCH", "nlopt:GN_MLSL_LDS"};
+  std::vector<std::string> names = {"aspso", "pso"};
+  for (const std::string& a : nlopt_algorithm_names()) names.push_back("nlopt:" + a);
+  return names;
 }
 
-std::unique_ptr<Optimizer> make_optimizer(const std::string& name,
-                                          const OptimizerSettings& settings) {
+std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const OptimizerSettings& settings) {
   if (name == "aspso") return std::make_unique<AspsoOptimizer>(settings.aspso);
   if (name == "pso") return std::make_unique<PsoOptimizer>(settings.pso);
   for (const std::string& known : optimizer_names()) {

@@ -8,23 +8,14 @@ namespace armtune {
 
 double pso_inertia(std::size_t t, std::size_t planned, const PsoSettings& s) {
   if (planned <= 1) return s.w_start;
-  const double u = static_cast<double>(std::clamp<std::size_t>(t, 1, planned) - 1) /
-                   static_cast<double>(planned - 1);
+  const double u = static_cast<double>(std::clamp<std::size_t>(t, 1, planned) - 1) / static_cast<double>(planned - 1);
   return s.w_start + (s.w_end - s.w_start) * u;
 }
 
-PsoOptimizer::PsoOptimizer(const PsoSettings& settings) : settings_(settings) {
-  settings_.validate();
-}
+PsoOptimizer::PsoOptimizer(const PsoSettings& settings) : settings_(settings) { settings_.validate(); }
 
-OptimizationResult PsoOptimizer::minimize(const Objective& objective, const StopCriteria& stop,
-                                          std::uint64_t seed, const IterationCallback& cb) {
-  SwarmConfig config;
-  config.swarm_size = settings_.swarm_size;
-  config.velocity_clamp = settings_.velocity_clamp;
-  config.bound_handling = parse_bound_handling(settings_.bound_handling, "pso.bound_handling");
-  config.early_termination = settings_.early_termination;
-  config.threads = settings_.threads;
+OptimizationResult PsoOptimizer::minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                                          const IterationCallback& cb) {
   const PsoSettings s = settings_;
   auto planner = [s](const SwarmStatus& status) {
     SwarmMove move;
@@ -33,7 +24,7 @@ OptimizationResult PsoOptimizer::minimize(const Objective& objective, const Stop
     move.c2 = s.c2;
     return move;
   };
-  return run_swarm(objective, stop, seed, cb, config, planner);
+  return run_swarm(objective, stop, seed, cb, settings_, planner);
 }
 
 }  // namespace armtune

@@ -1,7 +1,6 @@
 #include "armtune/optimisers/swarm_core.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -11,12 +10,6 @@
 #include "armtune/optimisers/batch_evaluator.hpp"
 
 namespace armtune {
-
-BoundHandling parse_bound_handling(const std::string& text, const std::string& field) {
-  if (text == "clamp") return BoundHandling::clamp;
-  if (text == "reflect") return BoundHandling::reflect;
-  throw std::invalid_argument(field + " must be \"clamp\" or \"reflect\" (got \"" + text + "\")");
-}
 
 double swarm_diversity(const double* positions, std::size_t n, std::size_t d) {
   if (n == 0) return 0.0;
@@ -61,21 +54,11 @@ std::size_t uniform_index(std::mt19937_64& rng, std::size_t n) {
   }
 }
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-}  // namespace
-
-OptimizationResult run_swarm(const Objective& objective, const StopCriteria& stop,
-                             std::uint64_t seed, const IterationCallback& cb,
-                             const SwarmConfig& config, const SwarmPlanner& planner) {
+OptimizationResult run_swarm(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                             const IterationCallback& cb, const SwarmSettings& config, const SwarmPlanner& planner,
+                             const DeMutation& mutation) {
   stop.validate();
-  const auto start = Clock::now();
+  const RunClock clock;
   const std::size_t n = config.swarm_size;
   const std::size_t d = objective.dimension();
   if (d == 0) throw std::invalid_argument("objective dimension must be >= 1");
@@ -138,7 +121,7 @@ OptimizationResult run_swarm(const Objective& objective, const StopCriteria& sto
   };
 
   auto finish_record = [&](IterationRecord rec) {
-    rec.wall_seconds = seconds_since(start);
+    rec.wall_seconds = clock.seconds();
     result.log.push_back(rec);
     if (cb) cb(result.log.back());
   };
@@ -152,23 +135,14 @@ OptimizationResult run_swarm(const Objective& objective, const StopCriteria& sto
   finish_record(make_record(0, d_max > 0.0 ? 1.0 : 0.0));
 
   const std::size_t planned = std::max<std::size_t>(
-      1, std::min(stop.max_iterations,
-                  stop.max_evaluations > n ? (stop.max_evaluations - n + n - 1) / n : 0));
-  const bool wall_limit = stop.max_wall_seconds > 0.0 && std::isfinite(stop.max_wall_seconds);
+      1, std::min(stop.max_iterations, stop.max_evaluations > n ? (stop.max_evaluations - n + n - 1) / n : 0));
   const std::size_t mutate_count = std::clamp<std::size_t>(
-      static_cast<std::size_t>(std::lround(config.mutate_fraction * static_cast<double>(n))), 1, n);
+      static_cast<std::size_t>(std::lround(mutation.mutate_fraction * static_cast<double>(n))), 1, n);
 
   std::size_t stall = 0;       // c, reset by the DE move
   std::size_t no_improve = 0;  // for the stall_iterations criterion, never reset by DE
   std::size_t iteration = 0;
-  auto stop_reason = [&]() -> const char* {
-    if (gbest_f <= stop.target_value) return "target";
-    if (evaluations >= stop.max_evaluations) return "max_evaluations";
-    if (iteration >= stop.max_iterations) return "max_iterations";
-    if (stop.stall_iterations > 0 && no_improve >= stop.stall_iterations) return "stall";
-    if (wall_limit && seconds_since(start) >= stop.max_wall_seconds) return "wall_time";
-    return nullptr;
-  };
+  auto stop_reason = [&] { return reached_stop(stop, {gbest_f, evaluations, iteration, true, no_improve}, clock); };
 
   const char* reason = stop_reason();
   while (reason == nullptr) {
@@ -217,7 +191,7 @@ OptimizationResult run_swarm(const Objective& objective, const StopCriteria& sto
         const double* b = &snapshot[r2 * d];
         const double* c = &snapshot[r3 * d];
         for (std::size_t k = 0; k < d; ++k) {
-          xi[k] = a[k] + config.de_F * (b[k] - c[k]);
+          xi[k] = a[k] + mutation.de_F * (b[k] - c[k]);
           vi[k] = 0.0;
           handle_bounds(xi[k], vi[k], config.bound_handling);
         }
@@ -235,8 +209,7 @@ OptimizationResult run_swarm(const Objective& objective, const StopCriteria& sto
       }
     }
 
-    for (std::size_t i = 0; i < active; ++i)
-      bounds[i] = config.early_termination ? pbest_f[i] : inf;
+    for (std::size_t i = 0; i < active; ++i) bounds[i] = config.early_termination ? pbest_f[i] : inf;
     evaluator.evaluate(x.data(), bounds.data(), active, results.data());
     evaluations += active;
     if (update_best(active)) {
@@ -263,7 +236,7 @@ OptimizationResult run_swarm(const Objective& objective, const StopCriteria& sto
   result.evaluations = evaluations;
   result.iterations = iteration;
   result.stop_reason = reason;
-  result.wall_seconds = seconds_since(start);
+  result.wall_seconds = clock.seconds();
   return result;
 }
 

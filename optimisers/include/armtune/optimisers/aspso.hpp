@@ -41,8 +41,8 @@ class AspsoOptimizer final : public Optimizer {
   // In a stagnation iteration the worst mutate_fraction·N particles (by pbest cost) take the
   // DE/rand/1 move and the rest the usual velocity update with the coefficients of d̂; c is
   // then reset. Records carry d̂, the state, w, c1, c2 and the number mutated.
-  OptimizationResult minimize(const Objective& objective, const StopCriteria& stop,
-                              std::uint64_t seed, const IterationCallback& cb = {}) override;
+  OptimizationResult minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                              const IterationCallback& cb = {}) override;
   std::string name() const override { return "aspso"; }
   const AspsoSettings& settings() const { return settings_; }
 

@@ -27,11 +27,16 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "armtune/optimisers/optimizer.hpp"
 #include "armtune/optimisers/settings.hpp"
 
 namespace armtune {
+
+// The algorithms the adapter runs, by NLopt's name: GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, GN_ESCH,
+// GN_MLSL_LDS.
+std::vector<std::string> nlopt_algorithm_names();
 
 class NloptOptimizer final : public Optimizer {
  public:
@@ -39,8 +44,8 @@ class NloptOptimizer final : public Optimizer {
   //   the "nlopt:" prefix); anything else -> std::invalid_argument.
   // settings: validated here.
   NloptOptimizer(const std::string& algorithm, const NloptSettings& settings);
-  OptimizationResult minimize(const Objective& objective, const StopCriteria& stop,
-                              std::uint64_t seed, const IterationCallback& cb = {}) override;
+  OptimizationResult minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                              const IterationCallback& cb = {}) override;
   std::string name() const override { return "nlopt:" + algorithm_; }
 
   // The last run's result; after minimize() threw, what was known when it stopped (best point

@@ -3,6 +3,8 @@
 // explicit seed, and return the best point, a stop reason and one record per iteration.
 #pragma once
 
+#include <chrono>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -25,10 +27,42 @@ struct StopCriteria {
   std::size_t max_iterations = std::numeric_limits<std::size_t>::max();
   std::size_t stall_iterations = 0;  // stop after this many iterations without a new best; 0 = off
   double target_value = -std::numeric_limits<double>::infinity();  // stop once best <= this
-  double max_wall_seconds = 0.0;  // stop once this much wall time has passed, s; 0 or inf = off
+  double max_wall_seconds = 0.0;  // stop once this much wall time has passed, s; 0 = off
 
-  void validate() const;  // throws std::invalid_argument("stop.<field> must be ...")
+  // By stop_fields(): std::invalid_argument("stop.<field> = <value>: must be ..."). Caps:
+  // max_evaluations, max_iterations (unless off) and stall_iterations <= 1e8; target finite or
+  // -inf (off); max_wall_seconds finite and >= 0.
+  void validate() const;
+  bool wall_limited() const { return max_wall_seconds > 0.0 && std::isfinite(max_wall_seconds); }
 };
+
+// The [tuning] keys of the stopping rule (budget, iterations, stall_iterations, target,
+// wall_seconds), described once (settings.cpp). Include armtune/config/fields.hpp to use it.
+const FieldTable<StopCriteria>& stop_fields();
+
+// Wall time since a run started, s (steady clock).
+class RunClock {
+ public:
+  RunClock() : start_(std::chrono::steady_clock::now()) {}
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+// Where a run stands when its stop criteria are checked.
+struct RunProgress {
+  double best = 0.0;               // best cost so far
+  std::size_t evaluations = 0;     // evaluate calls so far
+  std::size_t iterations = 0;      // iterations completed after the initial one
+  bool iteration_complete = true;  // at the end of an iteration: max_iterations is checked only there
+  std::size_t stalled = 0;         // iterations in a row without a new best
+};
+
+// The first criterion of `stop` that holds, in this order: "target", "max_evaluations",
+// "max_iterations", "stall", "wall_time"; nullptr while none does. Every optimiser stops by this
+// one rule; the clock is read only when a wall limit is set.
+const char* reached_stop(const StopCriteria& stop, const RunProgress& now, const RunClock& clock);
 
 // Value used in a record for a quantity an optimiser does not have (e.g. diversity of NLopt).
 inline constexpr double kNotApplicable = -1.0;
@@ -44,16 +78,16 @@ struct IterationRecord {
   // pseudo-iteration (exact; NLopt never passes a finite bound).
   double mean = 0.0;
   double diversity = kNotApplicable;  // normalised diversity d̂ in [0,1] (SPEC §7) or N/A
-  std::string state = "-";    // "exploration" | "exploitation" | "convergence" | "stagnation" | "-"
-  double w = kNotApplicable;  // inertia used for this iteration's move, or N/A
-  double c1 = kNotApplicable;  // cognitive coefficient used, or N/A
-  double c2 = kNotApplicable;  // social coefficient used, or N/A
-  std::size_t mutated = 0;     // particles moved by the DE/rand/1 stagnation branch
-  double wall_seconds = 0.0;   // wall time since minimize() started, s
+  std::string state = "-";            // "exploration" | "exploitation" | "convergence" | "stagnation" | "-"
+  double w = kNotApplicable;          // inertia used for this iteration's move, or N/A
+  double c1 = kNotApplicable;         // cognitive coefficient used, or N/A
+  double c2 = kNotApplicable;         // social coefficient used, or N/A
+  std::size_t mutated = 0;            // particles moved by the DE/rand/1 stagnation branch
+  double wall_seconds = 0.0;          // wall time since minimize() started, s
 };
 
 struct OptimizationResult {
-  std::vector<double> best_x;  // best point found, normalised, D values in [0,1]
+  std::vector<double> best_x;                                   // best point found, normalised, D values in [0,1]
   double best_value = std::numeric_limits<double>::infinity();  // its exact cost
   std::size_t evaluations = 0;                                  // evaluate calls made
   std::size_t iterations = 0;  // records in `log` after the initial one (log.size() - 1)
@@ -74,8 +108,8 @@ class Optimizer {
   virtual ~Optimizer() = default;
   // Minimises `objective` over [0,1]^D. Same seed and settings -> identical result and log
   // (wall times aside), at any thread count. An exception thrown by the objective propagates.
-  virtual OptimizationResult minimize(const Objective& objective, const StopCriteria& stop,
-                                      std::uint64_t seed, const IterationCallback& cb = {}) = 0;
+  virtual OptimizationResult minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                                      const IterationCallback& cb = {}) = 0;
   // The name make_optimizer knows it by, e.g. "aspso", "nlopt:GN_DIRECT_L".
   virtual std::string name() const = 0;
 };
@@ -86,7 +120,6 @@ std::vector<std::string> optimizer_names();
 
 // Builds the optimiser called `name` from the matching part of `settings` (validated here).
 // Unknown name -> std::invalid_argument listing the allowed names.
-std::unique_ptr<Optimizer> make_optimizer(const std::string& name,
-                                          const OptimizerSettings& settings);
+std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const OptimizerSettings& settings);
 
 }  // namespace armtune

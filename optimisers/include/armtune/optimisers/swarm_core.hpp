@@ -45,23 +45,14 @@
 #include <string>
 
 #include "armtune/optimisers/optimizer.hpp"
+#include "armtune/optimisers/settings.hpp"
 
 namespace armtune {
 
-enum class BoundHandling { clamp, reflect };
-
-// "clamp" | "reflect" -> BoundHandling; anything else -> std::invalid_argument naming `field`.
-BoundHandling parse_bound_handling(const std::string& text, const std::string& field);
-
-// What both swarms share (copied from AspsoSettings or PsoSettings, already validated).
-struct SwarmConfig {
-  std::size_t swarm_size = 60;  // N
-  double velocity_clamp = 0.2;  // vmax, normalised units
-  BoundHandling bound_handling = BoundHandling::clamp;
-  bool early_termination = true;  // pbest cost as the evaluation bound
-  std::size_t threads = 0;        // 0 = hardware concurrency
-  double mutate_fraction = 0.4;   // share of the swarm a DE move mutates
-  double de_F = 0.5;              // DE/rand/1 scale factor
+// ASPSO's stagnation move (method.md §7); a planner that never mutates needs none.
+struct DeMutation {
+  double mutate_fraction = 0.0;  // share of the swarm the move mutates, in (0, 1]
+  double de_F = 0.0;             // DE/rand/1 scale factor
 };
 
 // What a planner sees at the start of iteration t.
@@ -81,11 +72,13 @@ struct SwarmMove {
 
 using SwarmPlanner = std::function<SwarmMove(const SwarmStatus&)>;
 
-// Runs the loop described in the file comment. Throws std::invalid_argument for a bad stop
-// criterion or an objective of dimension 0; rethrows an exception of the objective.
-OptimizationResult run_swarm(const Objective& objective, const StopCriteria& stop,
-                             std::uint64_t seed, const IterationCallback& cb,
-                             const SwarmConfig& config, const SwarmPlanner& planner);
+// Runs the loop described in the file comment with the shared settings of either swarm
+// (already validated) and, when the planner mutates, ASPSO's DE move. Throws
+// std::invalid_argument for a bad stop criterion or an objective of dimension 0; rethrows an
+// exception of the objective.
+OptimizationResult run_swarm(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                             const IterationCallback& cb, const SwarmSettings& swarm, const SwarmPlanner& planner,
+                             const DeMutation& mutation = {});
 
 // D = (1/N) Σ_i ‖x_i − x̄‖² (SPEC §7). positions: n × d values, row-major.
 double swarm_diversity(const double* positions, std::size_t n, std::size_t d);

@@ -10,14 +10,13 @@
 namespace armtune {
 
 struct TuningConfig {
-  std::string law;           // the law whose parameters are tuned
-  std::string optimizer;     // a name of optimizer_names()
+  std::string law;        // the law whose parameters are tuned
+  std::string optimizer;  // a name of optimizer_names()
   StopCriteria stop;
   OptimizerSettings settings;
-  std::size_t threads = 0;   // 0 = every core
+  std::size_t threads = 0;  // 0 = every core
   ParameterSpace space;
 };
-
 
 // Applies the command-line choices over a loaded config (empty/0 = keep); validates again.
 void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t budget, long threads);
