@@ -88,7 +88,9 @@ int run_compare(const CompareOptions& o) {
     res.push_back({s, load_config(a).x, {}, 0.0});
   }
   const int n = res.front().x.nominal.dof();
-  if (o.threads < 0) throw ConfigError("--threads = " + std::to_string(o.threads) + ": must be >= 0 (0 = every core)");
+  if (o.threads < 0 || o.threads > static_cast<int>(kMaxThreads))
+    throw ConfigError("--threads = " + std::to_string(o.threads) + ": must be in [0, " + std::to_string(kMaxThreads) +
+                      "] (0 = every core)");
   ParallelRunner runner(resolve_threads(static_cast<std::size_t>(o.threads), res.size()));
   Progress all("compare " + std::to_string(res.size()) + " schemes on the " + res.front().x.plant.kind + " plant");
   std::size_t finished = 0;

@@ -29,8 +29,9 @@ struct StudyOptions {
 int run_study(const StudyOptions& o) {
   Loaded l = load_config(o.x);
   if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune study needs a [tuning] table)");
-  StudyConfig sc = l.study ? *l.study : StudyConfig{};
-  if (!l.study) sc.seed_base = l.x.seed;
+  if (!l.study)
+    throw ConfigError(o.x.config + ": study: missing (armtune study needs a [study] table: optimizers, runs)");
+  StudyConfig sc = *l.study;
   if (!o.optimizers.empty()) {
     sc.optimizers = split_list(o.optimizers);
     validate_optimizer_list(sc.optimizers, "--optimizers");
@@ -125,7 +126,8 @@ void register_study(Registry& r) {
   auto o = std::make_shared<StudyOptions>();
   CLI::App* sub = r.app->add_subcommand(
       "study", "K seeded tuning runs per optimiser at one budget, with rank tests against ASPSO (resumable)");
-  sub->add_option("--config", o->x.config, "Experiment config with [tuning] (and optionally [study])")->required();
+  sub->add_option("--config", o->x.config, "Experiment config with [tuning] and [study], e.g. configs/study-quick.toml")
+      ->required();
   sub->add_option("--optimizers", o->optimizers,
                   "Comma-separated optimisers, e.g. aspso,pso,nlopt:GN_CRS2_LM (default: study.optimizers)");
   sub->add_option("--runs", o->runs, "Runs per optimiser K (default: study.runs)")->check(CLI::PositiveNumber);

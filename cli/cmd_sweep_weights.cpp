@@ -43,8 +43,11 @@ WeightVector weights_of(const Experiment& x) {
 int run_sweep_weights(const SweepWeightsOptions& o) {
   Loaded l = load_config(o.x);
   if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune sweep-weights needs a [tuning] table)");
-  SweepWeightsConfig sw = l.sweep_weights ? *l.sweep_weights : SweepWeightsConfig{};
-  if (!l.sweep_weights) sw.seed_base = l.x.seed;
+  if (!l.sweep_weights)
+    throw ConfigError(o.x.config +
+                      ": sweep_weights: missing (armtune sweep-weights needs a [sweep_weights] table: weights, "
+                      "perturb, optimizer, runs)");
+  SweepWeightsConfig sw = *l.sweep_weights;
   if (!o.weights.empty()) sw.weights = canonical_weight_list(split_list(o.weights), "--weights");
   if (o.perturb != 0.0) {
     if (!(o.perturb > 0.0 && o.perturb < 1.0)) throw std::invalid_argument("--perturb must be in (0, 1)");
@@ -142,7 +145,8 @@ void register_sweep_weights(Registry& r) {
   auto o = std::make_shared<SweepWeightsOptions>();
   CLI::App* sub = r.app->add_subcommand(
       "sweep-weights", "Re-tune with each cost weight raised and lowered; MAE / chattering per case (resumable)");
-  sub->add_option("--config", o->x.config, "Experiment config with [tuning] (and optionally [sweep_weights])")
+  sub->add_option("--config", o->x.config,
+                  "Experiment config with [tuning] and [sweep_weights], e.g. configs/study-quick.toml")
       ->required();
   sub->add_option("--weights", o->weights,
                   "Comma-separated weights to perturb: w_ss (w1), w_tv (w2), w_os (w3), w_ts (w4) "

@@ -5,6 +5,7 @@
 
 #include <optional>
 
+#include "armtune/analysis/readers/sweep_reader.hpp"
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
@@ -15,9 +16,10 @@ namespace armtune::cli {
 
 struct Loaded {
   Experiment x;
-  std::optional<TuningConfig> tuning;  // when the file has a [tuning] table
-  std::optional<StudyConfig> study;    // when the file has a [study] table
-  std::optional<SweepWeightsConfig> sweep_weights;  // when the file has a [sweep_weights] table
+  std::optional<TuningConfig> tuning;                 // when the file has a [tuning] table
+  std::optional<StudyConfig> study;                   // when the file has a [study] table
+  std::optional<SweepWeightsConfig> sweep_weights;    // when the file has a [sweep_weights] table
+  std::optional<SweepBoundaryConfig> sweep_boundary;  // when the file has a [sweep_boundary] table
 };
 
 // `params_file`, `controller`: as LoadOptions (empty = the config's).

@@ -68,7 +68,7 @@ std::string exact_number(double v) {
 
 nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nlohmann::json& extra) {
   nlohmann::json config = nlohmann::json::parse(x.doc->to_json());
-  for (const char* k : {"base", "study", "sweep_weights"}) config.erase(k);
+  for (const char* k : {"base", "study", "sweep_weights", "sweep_boundary"}) config.erase(k);
   if (config.contains("tuning")) {
     config["tuning"].erase("threads");
     config["tuning"].erase("optimizer");

@@ -11,9 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "armtune/analysis/readers/study_reader.hpp"
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/analysis/study_summary.hpp"
-#include "armtune/analysis/readers/study_reader.hpp"
+#include "armtune/config/document.hpp"
 #include "cli_helpers.hpp"
 
 namespace armtune {
@@ -171,37 +172,48 @@ TEST(AnalysisStudySummary, WeightSweepMeansMaxChatterAndRelativeChange) {
 TEST(AnalysisStudySummary, ConfigTablesAreReadAndValidated) {
   auto doc = ConfigDoc::parse(
       "[study]\noptimizers = [\"aspso\", \"nlopt:GN_CRS2_LM\"]\nruns = 4\n"
-      "[sweep_weights]\nweights = [\"w1\", \"w_tv\", \"w4\"]\nperturb = 0.1\n",
+      "[sweep_weights]\nweights = [\"w1\", \"w_tv\", \"w4\"]\nperturb = 0.1\noptimizer = \"aspso\"\nruns = 1\n",
       "t.toml");
-  const StudyConfig s = read_study(doc->root().child("study"), *doc, 9);
+  const StudyConfig s = read_study(doc->root().child("study"), 9);
   EXPECT_EQ(s.optimizers, (std::vector<std::string>{"aspso", "nlopt:GN_CRS2_LM"}));
   EXPECT_EQ(s.runs, 4u);
   EXPECT_EQ(s.seed_base, 9u);  // absent: the default given
-  const SweepWeightsConfig w = read_sweep_weights(doc->root().child("sweep_weights"), *doc, 9);
+  const SweepWeightsConfig w = read_sweep_weights(doc->root().child("sweep_weights"), 9);
   EXPECT_EQ(w.weights, (std::vector<std::string>{"w_ss", "w_tv", "w_ts"}));
   EXPECT_DOUBLE_EQ(w.perturb, 0.1);
   EXPECT_EQ(w.optimizer, "aspso");
+  EXPECT_EQ(w.runs, 1u);
   EXPECT_NO_THROW(doc->check_unknown());  // every key marked read
   // A comma-separated string works like the array (as --set passes it).
-  auto d2 = ConfigDoc::parse("[study]\noptimizers = \"pso, aspso\"\nseed_base = 3\n", "t.toml");
-  const StudyConfig s2 = read_study(d2->root().child("study"), *d2, 0);
+  auto d2 = ConfigDoc::parse("[study]\noptimizers = \"pso, aspso\"\nruns = 2\nseed_base = 3\n", "t.toml");
+  const StudyConfig s2 = read_study(d2->root().child("study"), 0);
   EXPECT_EQ(s2.optimizers, (std::vector<std::string>{"pso", "aspso"}));
   EXPECT_EQ(s2.seed_base, 3u);
-  for (const char* bad : {"[study]\noptimizers = [\"aspso\", \"foo\"]\n", "[study]\noptimizers = [\"pso\", \"pso\"]\n",
-                          "[study]\noptimizers = [1]\n", "[study]\nruns = 0\n"}) {
+  // Every key but seed_base is required (the values live in configs/, not in the code).
+  for (const char* bad :
+       {"[study]\noptimizers = [\"aspso\", \"foo\"]\nruns = 2\n",
+        "[study]\noptimizers = [\"pso\", \"pso\"]\nruns = 2\n", "[study]\noptimizers = [1]\nruns = 2\n",
+        "[study]\noptimizers = \"aspso\"\nruns = 0\n", "[study]\nruns = 2\n", "[study]\noptimizers = \"aspso\"\n"}) {
     auto d = ConfigDoc::parse(bad, "bad.toml");
-    EXPECT_THROW(read_study(d->root().child("study"), *d, 0), ConfigError) << bad;
+    EXPECT_THROW(read_study(d->root().child("study"), 0), ConfigError) << bad;
   }
-  for (const char* bad : {"[sweep_weights]\nweights = [\"w5\"]\n", "[sweep_weights]\nweights = [\"w1\", \"w_ss\"]\n",
-                          "[sweep_weights]\nperturb = 1.0\n", "[sweep_weights]\noptimizer = \"x\"\n"}) {
+  const std::string ok_w = "optimizer = \"aspso\"\nruns = 1\n";
+  for (const std::string& bad :
+       {"[sweep_weights]\nweights = [\"w5\"]\nperturb = 0.2\n" + ok_w,
+        "[sweep_weights]\nweights = [\"w1\", \"w_ss\"]\nperturb = 0.2\n" + ok_w,
+        "[sweep_weights]\nweights = \"w1\"\nperturb = 1.0\n" + ok_w,
+        std::string("[sweep_weights]\nweights = \"w1\"\nperturb = 0.2\noptimizer = \"x\"\nruns = 1\n"),
+        "[sweep_weights]\nweights = \"w1\"\n" + ok_w}) {
     auto d = ConfigDoc::parse(bad, "bad.toml");
-    EXPECT_THROW(read_sweep_weights(d->root().child("sweep_weights"), *d, 0), ConfigError) << bad;
+    EXPECT_THROW(read_sweep_weights(d->root().child("sweep_weights"), 0), ConfigError) << bad;
   }
   try {
-    auto d = ConfigDoc::parse("[study]\noptimizers = [\"aspso\", \"foo\"]\n", "bad.toml");
-    read_study(d->root().child("study"), *d, 0);
+    auto d = ConfigDoc::parse("[study]\noptimizers = [\"aspso\", \"foo\"]\nruns = 2\n", "bad.toml");
+    read_study(d->root().child("study"), 0);
+    ADD_FAILURE() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.toml: study.optimizers: unknown optimiser 'foo'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("bad.toml: study.optimizers[1] = \"foo\": must be one of aspso, pso"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_EQ(canonical_weight_name("w2"), "w_tv");

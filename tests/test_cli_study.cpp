@@ -156,11 +156,22 @@ TEST(CliStudy, BadStudyValuesFailEveryCommand) {
   const test::CliOutput o =
       test::run_cli("simulate --config '" + kQuick + "' --set study.optimizers=aspso,foo", "bad_opt");
   EXPECT_EQ(o.code, 2);
-  EXPECT_NE(o.err.find("unknown optimiser 'foo'"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("study.optimizers (set with --set) = \"aspso,foo\": \"foo\" must be one of"), std::string::npos)
+      << o.err;
   const test::CliOutput w =
       test::run_cli("simulate --config '" + kQuick + "' --set sweep_weights.perturb=1.5", "bad_perturb");
   EXPECT_EQ(w.code, 2);
   EXPECT_NE(w.err.find("sweep_weights.perturb"), std::string::npos) << w.err;
+  // Without a [study] / [sweep_weights] table there is nothing to default to (defaults live in configs/).
+  for (const char* sub : {"study", "sweep-weights"}) {
+    const test::CliOutput m =
+        test::run_cli(std::string(sub) + " --config '" + kSource + "/configs/paper.toml' --out bad", "no_table");
+    EXPECT_EQ(m.code, 2) << sub;
+    EXPECT_NE(m.err.find("paper.toml: " + std::string(sub[0] == 's' && sub[1] == 't' ? "study" : "sweep_weights") +
+                         ": missing"),
+              std::string::npos)
+        << m.err;
+  }
   const test::CliOutput cli = test::run_cli("study" + kTiny + " --optimizers aspso,simplex --out bad", "bad_cli");
   EXPECT_EQ(cli.code, 2);
   EXPECT_FALSE(fs::exists(test::scratch_dir() / "bad"));

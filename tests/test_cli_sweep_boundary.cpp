@@ -75,10 +75,14 @@ TEST(CliSweepBoundary, WritesSweepFitsAndRecord) {
 
 TEST(CliSweepBoundary, BadInputExitsTwoAndWritesNothing) {
   const std::string dir = scratch("bad");
-  for (const char* bad : {"--param delta --controller itsmc", "--param Phi --span 1", "--param Phi --points 2",
-                          "--param delta --fit cubic", "--param delta --loss l1", "--param K",
-                          "--param delta --loss huber --loss-scale -1", "--param delta --set scenario.horizon=-1",
-                          "--param delta --threads -2"})
+  for (const char* bad :
+       {"--param delta --controller itsmc", "--param Phi --span 1", "--param Phi --points 2",
+        "--param delta --fit cubic", "--param delta --loss l1", "--param K",
+        "--param delta --loss huber --loss-scale -1", "--param delta --set scenario.horizon=-1",
+        "--param delta --threads -2", "--param delta --threads 5000",
+        // the config's [sweep_boundary] values are validated like the flags
+        "--param delta --set sweep_boundary.points=2", "--param delta --set sweep_boundary.fit.exponent_min=6",
+        "--param delta --set sweep_boundary.fit.model=cubic"})
     EXPECT_EQ(run_cli_stdout(kBase + bad + " --out " + dir).code, 2) << bad;
   EXPECT_FALSE(fs::exists(dir));
 }

@@ -154,6 +154,18 @@ TEST(ConfigFields, ReaderNamesFileKeyAndValue) {
   EXPECT_NE(err("lo = 0.5\nhi = 0.4\nedge = \"clamp\"\nnames = \"a\"\n")
                 .find("toy.toml: toy.hi = 0.4: must be > toy.lo = 0.5"),
             std::string::npos);
+  {  // the value given with --set is the one blamed
+    auto doc =
+        ConfigDoc::parse(base + "lo = 0.2\nhi = 0.9\nedge = \"clamp\"\nnames = \"a\"\n", "toy.toml", {"toy.lo=0.95"});
+    const ConfigNode root = doc->root();
+    Toy toy;
+    try {
+      toy_fields().read(root.child("toy"), toy, &root);
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), "toy.toml: toy.lo (set with --set) = 0.95: must be < toy.hi = 0.9");
+    }
+  }
   EXPECT_NE(err("lo = 0.2\nhi = 0.9\nedge = \"clamp\"\nnames = \"a, alias_b, b\"\n").find("\"b\" is named twice"),
             std::string::npos);
   EXPECT_NE(err("lo = 0.2\nhi = 0.9\nedge = \"clamp\"\nnames = [\"a\", \"z\"]\n")

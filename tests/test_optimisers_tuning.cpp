@@ -31,6 +31,7 @@ TuningSetup load(const std::vector<std::string>& extra = {}) {
   lo.check_unknown = false;
   TuningSetup s{load_experiment(kPaper, lo), {}};
   s.t = read_tuning(s.x.doc->root().child("tuning"), s.x.nominal.dof());
+  s.x.doc->root().mark_used("sweep_boundary");  // analysis reads it, above this module
   s.x.doc->check_unknown();
   s.t.stop.max_evaluations = 24;
   return s;

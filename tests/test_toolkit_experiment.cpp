@@ -26,9 +26,10 @@ Experiment load_full(const std::string& path, LoadOptions lo) {
   lo.check_unknown = false;
   Experiment x = load_experiment(path, lo);
   ConfigNode root = x.doc->root();
-  // [tuning] belongs to the optimisers module, which a toolkit test does not link (the CLI
-  // reads it, then checks unknown keys over the whole file).
-  if (root.has("tuning")) root.mark_used("tuning");
+  // [tuning] belongs to the optimisers module and [sweep_boundary] to analysis, which a toolkit
+  // test does not link (the CLI reads them, then checks unknown keys over the whole file).
+  for (const char* table : {"tuning", "sweep_boundary"})
+    if (root.has(table)) root.mark_used(table);
   x.doc->check_unknown();
   return x;
 }

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <mutex>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 
-#include "armtune/config/format.hpp"
+#include "armtune/config/fields.hpp"
 #include "armtune/toolkit/controller.hpp"
 #include "armtune/toolkit/parallel.hpp"
 
@@ -38,13 +37,33 @@ double median_abs(std::vector<double> y) {
 
 }  // namespace
 
+const FieldTable<BoundarySweepSettings>& boundary_sweep_fields() {
+  using B = BoundarySweepSettings;
+  static const FieldTable<B> table(
+      "sweep_boundary",
+      {number_field("span", &B::span, Range{1.0, 1e308, true, false}, "values from chosen/span to chosen*span"),
+       integer_field("points", &B::points, 3, 10000, "log-spaced values (odd: the chosen value is one)"),
+       integer_field("threads", &B::threads, 0, static_cast<long>(kMaxThreads),
+                     "points simulated in parallel; 0 = every core")});
+  return table;
+}
+
+const FieldTable<SweepFitSettings>& sweep_fit_fields() {
+  static const FieldTable<SweepFitSettings> table = [] {
+    FieldTable<SweepFitSettings> t(
+        "sweep_boundary.fit",
+        {number_field("relative_loss_scale", &SweepFitSettings::relative_loss_scale, Range::non_negative(),
+                      "robust-loss scale per curve as a fraction of its median |y|; 0 = loss_scale as given")});
+    t.embed(&SweepFitSettings::fit, fit_fields());
+    return t;
+  }();
+  return table;
+}
+
 void validate(const BoundarySweepSettings& s) {
   if (s.param != "delta" && s.param != "Phi")
     throw std::invalid_argument("sweep param must be delta or Phi, got '" + s.param + "'");
-  if (!(std::isfinite(s.span) && s.span > 1.0))
-    throw std::invalid_argument("sweep span must be finite and > 1, got " + format_g(s.span, 6));
-  if (s.points < 3) throw std::invalid_argument("sweep points must be >= 3, got " + std::to_string(s.points));
-  if (s.threads < 0) throw std::invalid_argument("sweep threads must be >= 0, got " + std::to_string(s.threads));
+  boundary_sweep_fields().validate(s);
 }
 
 std::vector<double> sweep_multipliers(double span, int points) {
@@ -115,13 +134,7 @@ BoundarySweep run_boundary_sweep(const Experiment& x, const BoundarySweepSetting
   return out;
 }
 
-void validate(const SweepFitSettings& settings) {
-  curve_model_from_name(settings.fit.model);  // a bad name is a usage error, not a failed curve
-  if (settings.fit.loss != "none" && settings.fit.loss != "huber" && settings.fit.loss != "cauchy")
-    throw std::invalid_argument("fit loss must be none, huber or cauchy, got '" + settings.fit.loss + "'");
-  if (!(settings.relative_loss_scale >= 0.0 && std::isfinite(settings.relative_loss_scale)))
-    throw std::invalid_argument("relative_loss_scale must be finite and >= 0");
-}
+void validate(const SweepFitSettings& settings) { sweep_fit_fields().validate(settings); }
 
 std::vector<SweepCurveFit> fit_boundary_sweep(const BoundarySweep& sweep, const SweepFitSettings& settings) {
   validate(settings);

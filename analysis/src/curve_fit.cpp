@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "armtune/analysis/statistics.hpp"
+#include "armtune/config/fields.hpp"
 
 namespace armtune {
 namespace {
@@ -128,50 +129,37 @@ std::vector<double> automatic_start(CurveModel m, const FitSettings& s,
     }
   }
   if (best.empty()) {  // every grid exponent degenerate (e.g. all x equal): a neutral start
-    best =
-        m == CurveModel::power ? std::vector<double>{0.0, 1.0, 1.0} : std::vector<double>{1.0, 1.0};
+    best = m == CurveModel::power ? std::vector<double>{0.0, 1.0, 1.0} : std::vector<double>{1.0, 1.0};
   }
   return best;
 }
 
-void validate(const std::vector<double>& x, const std::vector<double>& y, const FitSettings& s,
-              CurveModel m, std::size_t p_free) {
+void validate(const std::vector<double>& x, const std::vector<double>& y, const FitSettings& s, CurveModel m,
+              std::size_t p_free) {
   if (x.size() != y.size()) {
-    throw std::invalid_argument("fit_curve: x and y differ in size (" + std::to_string(x.size()) +
-                                " vs " + std::to_string(y.size()) + ")");
+    throw std::invalid_argument("fit_curve: x and y differ in size (" + std::to_string(x.size()) + " vs " +
+                                std::to_string(y.size()) + ")");
   }
   if (x.size() <= p_free) {
-    throw std::invalid_argument("fit_curve: need more points than free parameters (n = " +
-                                std::to_string(x.size()) + ", p = " + std::to_string(p_free) + ")");
+    throw std::invalid_argument("fit_curve: need more points than free parameters (n = " + std::to_string(x.size()) +
+                                ", p = " + std::to_string(p_free) + ")");
   }
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
       throw std::invalid_argument("fit_curve: point " + std::to_string(i) + " is not finite");
     }
     if (!(x[i] > 0.0)) {
-      throw std::invalid_argument("fit_curve: model '" + curve_model_name(m) + "' needs x > 0, x[" +
-                                  std::to_string(i) + "] = " + std::to_string(x[i]));
+      throw std::invalid_argument("fit_curve: model '" + curve_model_name(m) + "' needs x > 0, x[" + std::to_string(i) +
+                                  "] = " + std::to_string(x[i]));
     }
   }
-  if (s.loss != "none" && s.loss != "huber" && s.loss != "cauchy") {
-    throw std::invalid_argument("FitSettings.loss: unknown loss '" + s.loss +
-                                "' (allowed: none, huber, cauchy)");
-  }
-  if (!(std::isfinite(s.loss_scale) && s.loss_scale > 0.0)) {
-    throw std::invalid_argument("FitSettings.loss_scale must be finite and > 0");
-  }
-  if (!(std::isfinite(s.exponent_min) && std::isfinite(s.exponent_max) &&
-        s.exponent_min < s.exponent_max)) {
-    throw std::invalid_argument(
-        "FitSettings.exponent_min < exponent_max, both finite, is required");
-  }
+  fit_fields().validate(s);  // model, loss, loss_scale, exponent bounds, max_iterations
   if (s.fix_exponent && !has_exponent(m)) {
     throw std::invalid_argument("FitSettings.fix_exponent: model 'loglinear' has no exponent");
   }
   if (s.fix_exponent && !std::isfinite(s.fixed_exponent)) {
     throw std::invalid_argument("FitSettings.fixed_exponent must be finite");
   }
-  if (s.max_iterations < 1) throw std::invalid_argument("FitSettings.max_iterations must be >= 1");
   const std::size_t p = curve_model_parameters(m).size();
   if (!s.initial.empty()) {
     if (s.initial.size() != p) {

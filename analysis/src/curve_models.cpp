@@ -1,31 +1,47 @@
-// The curve models of the sensitivity fits: names, values and parameter gradients
-// (SPEC §8). See curve_fit.hpp.
+// The curve models of the sensitivity fits: names, values and parameter gradients, and the fit
+// settings a sweep reads (method.md §8.3). See curve_fit.hpp.
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "armtune/analysis/curve_fit.hpp"
+#include "armtune/config/fields.hpp"
 
 namespace armtune {
 
-CurveModel curve_model_from_name(const std::string& name) {
-  if (name == "power") return CurveModel::power;
-  if (name == "loglinear") return CurveModel::loglinear;
-  if (name == "powerlaw") return CurveModel::powerlaw;
-  throw std::invalid_argument("curve model: unknown name '" + name +
-                              "' (allowed: power, loglinear, powerlaw)");
+const EnumTable<CurveModel>& curve_model_names() {
+  static const EnumTable<CurveModel> table{
+      {CurveModel::power, "power"}, {CurveModel::loglinear, "loglinear"}, {CurveModel::powerlaw, "powerlaw"}};
+  return table;
 }
 
-std::string curve_model_name(CurveModel model) {
-  switch (model) {
-    case CurveModel::power:
-      return "power";
-    case CurveModel::loglinear:
-      return "loglinear";
-    case CurveModel::powerlaw:
-      return "powerlaw";
-  }
-  return "unknown";
+CurveModel curve_model_from_name(const std::string& name) {
+  CurveModel m = CurveModel::power;
+  if (!curve_model_names().from_string(name, &m))
+    throw std::invalid_argument("curve model: unknown name '" + name +
+                                "' (allowed: " + join(curve_model_names().names()) + ")");
+  return m;
+}
+
+std::string curve_model_name(CurveModel model) { return curve_model_names().to_string(model); }
+
+const std::vector<std::string>& robust_loss_names() {
+  static const std::vector<std::string> names = {"none", "huber", "cauchy"};
+  return names;
+}
+
+const FieldTable<FitSettings>& fit_fields() {
+  using F = FitSettings;
+  static const FieldTable<F> table(
+      "fit",
+      {choice_field("model", &F::model, curve_model_names().names(), "power | loglinear | powerlaw (curve_fit.hpp)"),
+       choice_field("loss", &F::loss, robust_loss_names(), "robust loss of the residuals"),
+       number_field("loss_scale", &F::loss_scale, Range::positive(), "residual size where the loss bends, units of y"),
+       number_field("exponent_min", &F::exponent_min, Range::any(), "lower bound on the exponent c"),
+       number_field("exponent_max", &F::exponent_max, Range::any(), "upper bound on the exponent c"),
+       integer_field("max_iterations", &F::max_iterations, 1, 100000, "Ceres iterations")},
+      {{"exponent_min", "exponent_max", true}});
+  return table;
 }
 
 std::vector<std::string> curve_model_parameters(CurveModel model) {

@@ -62,6 +62,8 @@ const toml::node* ConfigNode::require(const std::string& key, const char* what) 
 
 bool ConfigNode::has(const std::string& key) const { return table_ && table_->contains(key); }
 
+bool ConfigNode::overridden(const std::string& key) const { return doc_->overridden(key_path(key)); }
+
 void ConfigNode::mark_used(const std::string& key) const {
   if (has(key)) doc_->mark_subtree(key_path(key));
 }

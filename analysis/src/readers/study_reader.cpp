@@ -1,12 +1,11 @@
-// [study] and [sweep_weights] readers (SPEC §8). See study_config.hpp.
+// [study] and [sweep_weights] readers (method.md §8.4, §8.5). See study_config.hpp.
 #include "armtune/analysis/readers/study_reader.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
+#include "armtune/config/fields.hpp"
 #include "armtune/optimisers/optimizer.hpp"
 
 namespace armtune {
@@ -19,34 +18,37 @@ const std::vector<std::pair<std::string, std::string>> kWeightAliases = {
 // "what: " when `what` is given, so the config readers can let ConfigNode::fail name the key.
 std::string prefix(const std::string& what) { return what.empty() ? std::string() : what + ": "; }
 
-// A list of strings at `key` of `node`: a TOML array of strings or one comma-separated string.
-// ConfigNode reads numbers and single strings only, so the array is taken from the document's
-// JSON form at the node's path; the key is marked as read.
-std::vector<std::string> string_list(const ConfigNode& node, const ConfigDoc& doc, const std::string& key) {
-  node.mark_used(key);
-  nlohmann::json j = nlohmann::json::parse(doc.to_json());
-  std::string path = node.path();
-  for (std::size_t start = 0; !path.empty() && start <= path.size();) {
-    const std::size_t dot = path.find('.', start);
-    const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    j = j.at(part);
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  const nlohmann::json& v = j.at(key);
-  if (v.is_string()) return split_list(v.get<std::string>());
-  if (!v.is_array()) node.fail(key, "must be an array of strings or a comma-separated string");
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (!v[i].is_string()) node.fail(key, "element " + std::to_string(i) + " must be a string");
-    out.push_back(v[i].get<std::string>());
-  }
-  return out;
+std::vector<std::string> weight_names() {
+  std::vector<std::string> names;
+  for (const auto& alias : kWeightAliases) names.push_back(alias.first);
+  return names;
 }
 
-std::uint64_t read_seed(const ConfigNode& node, std::uint64_t fallback) {
-  if (!node.has("seed_base")) return fallback;
-  return static_cast<std::uint64_t>(node.integer("seed_base", 0, std::numeric_limits<long>::max()));
+constexpr long kMaxRuns = 100000;
+
+const FieldTable<StudyConfig>& study_fields() {
+  using S = StudyConfig;
+  static const FieldTable<S> table(
+      "study", {names_field("optimizers", &S::optimizers, optimizer_names(), "optimisers compared, each K times"),
+                integer_field("runs", &S::runs, 1, kMaxRuns, "K, seeded runs per optimiser"),
+                integer_field("seed_base", &S::seed_base, 0, std::numeric_limits<long>::max(),
+                              "run r uses splitmix64(seed_base XOR splitmix64(r)); absent: the config's seed")
+                    .optional()});
+  return table;
+}
+
+const FieldTable<SweepWeightsConfig>& sweep_weights_fields() {
+  using W = SweepWeightsConfig;
+  static const FieldTable<W> table(
+      "sweep_weights",
+      {names_field("weights", &W::weights, weight_names(), "cost weights raised and lowered (w1..w4 accepted)",
+                   canonical_weight_name),
+       number_field("perturb", &W::perturb, Range::open(0.0, 1.0), "relative change: w -> w (1 +- perturb)"),
+       choice_field("optimizer", &W::optimizer, optimizer_names(), "the optimiser that re-tunes each case"),
+       integer_field("runs", &W::runs, 1, kMaxRuns, "seeded runs per case"),
+       integer_field("seed_base", &W::seed_base, 0, std::numeric_limits<long>::max(), "as study.seed_base")
+           .optional()});
+  return table;
 }
 
 }  // namespace
@@ -85,34 +87,17 @@ std::vector<std::string> canonical_weight_list(const std::vector<std::string>& n
   return out;
 }
 
-StudyConfig read_study(const ConfigNode& node, const ConfigDoc& doc, std::uint64_t default_seed) {
+StudyConfig read_study(const ConfigNode& node, std::uint64_t default_seed) {
   StudyConfig s;
-  if (node.has("optimizers")) {
-    s.optimizers = string_list(node, doc, "optimizers");
-    try {
-      validate_optimizer_list(s.optimizers, "");
-    } catch (const std::invalid_argument& e) {
-      node.fail("optimizers", e.what());
-    }
-  }
-  s.runs = static_cast<std::size_t>(node.integer_or("runs", static_cast<long>(s.runs), 1, 100000));
-  s.seed_base = read_seed(node, default_seed);
+  s.seed_base = default_seed;
+  study_fields().read(node, s);
   return s;
 }
 
-SweepWeightsConfig read_sweep_weights(const ConfigNode& node, const ConfigDoc& doc, std::uint64_t default_seed) {
+SweepWeightsConfig read_sweep_weights(const ConfigNode& node, std::uint64_t default_seed) {
   SweepWeightsConfig s;
-  if (node.has("weights")) {
-    try {
-      s.weights = canonical_weight_list(string_list(node, doc, "weights"), "");
-    } catch (const std::invalid_argument& e) {
-      node.fail("weights", e.what());
-    }
-  }
-  s.perturb = node.number_or("perturb", s.perturb, Range::open(0.0, 1.0));
-  s.optimizer = node.string_or("optimizer", s.optimizer, optimizer_names());
-  s.runs = static_cast<std::size_t>(node.integer_or("runs", static_cast<long>(s.runs), 1, 100000));
-  s.seed_base = read_seed(node, default_seed);
+  s.seed_base = default_seed;
+  sweep_weights_fields().read(node, s);
   return s;
 }
 

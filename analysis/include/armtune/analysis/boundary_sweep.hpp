@@ -1,4 +1,4 @@
-// Boundary-layer sensitivity (SPEC §8): simulate the selected law with every other parameter
+// Boundary-layer sensitivity (method.md §8.2): simulate the selected law with every other parameter
 // fixed for log-spaced values of one boundary-layer width, record steady-state MAE and
 // chattering amplitude per joint, and fit each curve with Ceres (curve_fit.hpp).
 //
@@ -23,14 +23,20 @@
 
 namespace armtune {
 
+// What `armtune sweep-boundary` reads from [sweep_boundary] (span, points, threads; every key
+// required, so the initialisers are what a direct caller gets — they equal configs/paper.toml)
+// and takes from --param.
 struct BoundarySweepSettings {
   std::string param = "delta";  // "delta" | "Phi"
   double span = 10.0;           // > 1: factor either side of the chosen value (paper: 10)
-  int points = 9;               // >= 3: number of log-spaced values
-  int threads = 0;              // >= 0: worker threads, 0 = std::thread::hardware_concurrency()
+  int points = 9;               // in [3, 10000]: number of log-spaced values
+  int threads = 0;              // in [0, kMaxThreads]: worker threads, 0 = every core (resolve_threads)
 };
 
-// Throws std::invalid_argument naming the field and its allowed range.
+// span, points and threads, described once (include armtune/config/fields.hpp to use it).
+const FieldTable<BoundarySweepSettings>& boundary_sweep_fields();
+
+// Throws std::invalid_argument naming the field, its value and its allowed range.
 void validate(const BoundarySweepSettings& settings);
 
 // The multipliers m_k above (points values, increasing). Throws like validate.
@@ -69,13 +75,17 @@ BoundarySweep run_boundary_sweep(const Experiment& experiment, const BoundarySwe
 // Fit settings for the sweep's curves. `fit` is passed to fit_curve per curve, except that
 // with a robust loss and relative_loss_scale > 0 its loss_scale is replaced per curve by
 // relative_loss_scale·median|y| (MAE ~1e-4 rad and chattering ~1 N·m need different scales).
+// [sweep_boundary.fit] holds both (every key required, like [sweep_boundary]).
 struct SweepFitSettings {
   FitSettings fit;
   double relative_loss_scale = 0.1;  // >= 0; 0 keeps fit.loss_scale as given
 };
 
-// Throws std::invalid_argument for an unknown model or loss name or a negative/non-finite
-// relative_loss_scale (so a caller can check before running the sweep).
+// relative_loss_scale and fit_fields() (curve_fit.hpp), described once.
+const FieldTable<SweepFitSettings>& sweep_fit_fields();
+
+// Throws std::invalid_argument for an unknown model or loss name, bad exponent bounds or a
+// negative relative_loss_scale (so a caller can check before running the sweep).
 void validate(const SweepFitSettings& settings);
 
 // One fitted curve: metric ("mae_ss" | "chatter_pp") of joint (0-based) against x_kj.

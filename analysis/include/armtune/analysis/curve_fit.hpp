@@ -21,21 +21,33 @@
 #include <string>
 #include <vector>
 
+#include "armtune/config/enum_table.hpp"
+
 namespace armtune {
+
+template <class S>
+class FieldTable;
 
 enum class CurveModel { power, loglinear, powerlaw };
 
-// "power" | "loglinear" | "powerlaw"; anything else throws std::invalid_argument listing them.
+// The one string table of the models: "power" | "loglinear" | "powerlaw".
+const EnumTable<CurveModel>& curve_model_names();
+// A name of the table; anything else throws std::invalid_argument listing them.
 CurveModel curve_model_from_name(const std::string& name);
 std::string curve_model_name(CurveModel model);
+// The robust losses FitSettings::loss may name: "none" | "huber" | "cauchy".
+const std::vector<std::string>& robust_loss_names();
 // Parameter names in order: power {a, b, c}, loglinear {a, b}, powerlaw {b, c}.
 std::vector<std::string> curve_model_parameters(CurveModel model);
 // ŷ(x) for the parameters in that order; x > 0.
 double curve_model_value(CurveModel model, const std::vector<double>& theta, double x);
 // ∂ŷ/∂θ at x (same order as theta).
-std::vector<double> curve_model_gradient(CurveModel model, const std::vector<double>& theta,
-                                         double x);
+std::vector<double> curve_model_gradient(CurveModel model, const std::vector<double>& theta, double x);
 
+// The settings a sweep reads from its config ([sweep_boundary.fit]: model, loss, loss_scale,
+// exponent_min, exponent_max, max_iterations) are described once in fit_fields(); every key is
+// required there, so the initialisers are what a direct caller of fit_curve gets (they equal
+// configs/paper.toml).
 struct FitSettings {
   std::string model = "power";  // see above
   std::string loss = "none";    // "none" | "huber" | "cauchy"
@@ -51,6 +63,10 @@ struct FitSettings {
   std::vector<double> initial;
   int max_iterations = 200;  // Ceres iterations, ≥ 1
 };
+
+// model, loss, loss_scale, exponent_min < exponent_max, max_iterations (include
+// armtune/config/fields.hpp to use it); fit_curve checks these and the rest.
+const FieldTable<FitSettings>& fit_fields();
 
 // Pointwise confidence band of the fitted curve.
 struct ConfidenceBand {

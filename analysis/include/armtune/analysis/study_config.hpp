@@ -1,7 +1,6 @@
-// The [study] and [sweep_weights] tables of an experiment config (SPEC §8 "Optimiser study",
-// "Cost-weight sensitivity"): which optimisers, how many seeded runs, the seed base, and which
-// cost weights are perturbed by how much. Every value validated on load like the rest of the
-// config (a bad value names the file, the key and what is allowed).
+// The [study] and [sweep_weights] tables of an experiment config (method.md §8.4, §8.5): which optimisers, how many
+// seeded runs, the seed base, and which cost weights are perturbed by how much. Every value validated on load like the
+// rest of the config (a bad value names the file, the key and what is allowed).
 #pragma once
 
 #include <cstdint>
@@ -12,20 +11,22 @@
 
 namespace armtune {
 
-// [study]: K independent runs per optimiser at one budget ([tuning].budget).
+// [study]: K independent runs per optimiser at one budget ([tuning].budget). Filled by
+// read_study (every key but seed_base required; the values are in configs/study-*.toml).
 struct StudyConfig {
-  std::vector<std::string> optimizers = {"aspso", "pso"};  // names of optimizer_names(), no repeats
-  std::size_t runs = 30;        // K >= 1 (SPEC §8 default 30)
-  std::uint64_t seed_base = 0;  // run r uses study_run_seed(seed_base, r) (study_summary.hpp)
+  std::vector<std::string> optimizers;  // names of optimizer_names(), distinct, at least one
+  std::size_t runs = 0;                 // K, in [1, 100000] (the paper: 30)
+  std::uint64_t seed_base = 0;          // run r uses study_run_seed(seed_base, r) (study_summary.hpp)
 };
 
 // [sweep_weights]: the baseline weights, and each named weight raised and lowered by `perturb`.
+// Filled by read_sweep_weights, like StudyConfig.
 struct SweepWeightsConfig {
-  std::vector<std::string> weights = {"w_ss", "w_tv"};  // canonical names (canonical_weight_name)
-  double perturb = 0.2;               // relative change, in (0, 1): w -> w (1 ± perturb)
-  std::string optimizer = "aspso";    // the optimiser that re-tunes each case
-  std::size_t runs = 1;               // seeded runs per case, >= 1
-  std::uint64_t seed_base = 0;        // as StudyConfig::seed_base
+  std::vector<std::string> weights;  // canonical names (canonical_weight_name), distinct
+  double perturb = 0.0;              // relative change, in (0, 1): w -> w (1 ± perturb)
+  std::string optimizer;             // the optimiser that re-tunes each case
+  std::size_t runs = 0;              // seeded runs per case, in [1, 100000]
+  std::uint64_t seed_base = 0;       // as StudyConfig::seed_base
 };
 
 // The cost weights by their config names w_ss, w_tv, w_os, w_ts; the paper's w1..w4 are accepted

@@ -184,8 +184,10 @@ class FieldTable {
       f.read(f.reads_parent() ? *parent : node, s);
     }
     for (const FieldOrder& o : orders_) {
-      const std::string m = order_message(o, s, [&](const Field<S>& f) { return node.key_path(f.key()); });
-      if (!m.empty()) node.fail(o.upper, m);
+      // Blame the value given with --set, if only the lower one was.
+      const bool lower = node.overridden(o.lower) && !node.overridden(o.upper);
+      const std::string m = order_message(o, s, lower, [&](const Field<S>& f) { return node.key_path(f.key()); });
+      if (!m.empty()) node.fail(lower ? o.lower : o.upper, m);
     }
   }
   // Throws std::invalid_argument("<name>.<field> = <value>: must be ...") for the first field
@@ -196,7 +198,7 @@ class FieldTable {
       if (!m.empty()) throw std::invalid_argument(qualified(f) + " " + m);
     }
     for (const FieldOrder& o : orders_) {
-      const std::string m = order_message(o, s, [&](const Field<S>& f) { return qualified(f); });
+      const std::string m = order_message(o, s, false, [&](const Field<S>& f) { return qualified(f); });
       if (!m.empty()) throw std::invalid_argument(qualified(find(o.upper)) + " " + m);
     }
   }
@@ -218,14 +220,18 @@ class FieldTable {
     throw std::logic_error("FieldTable " + name_ + ": no field " + key);
   }
 
+  // "" when the order holds, else the message that follows the blamed key (the upper one, or
+  // the lower one when blame_lower).
   template <class Name>
-  std::string order_message(const FieldOrder& o, const S& s, Name name) const {
+  std::string order_message(const FieldOrder& o, const S& s, bool blame_lower, Name name) const {
     const Field<S>& lo = find(o.lower);
     const Field<S>& hi = find(o.upper);
     const FieldValue a = lo.value(s), b = hi.value(s);
     if (!std::holds_alternative<double>(a) || !std::holds_alternative<double>(b)) return {};
     const double x = std::get<double>(a), y = std::get<double>(b);
     if (o.strict ? x < y : x <= y) return {};
+    if (blame_lower)
+      return "= " + describe_value(a) + ": must be " + (o.strict ? "< " : "<= ") + name(hi) + " = " + describe_value(b);
     return "= " + describe_value(b) + ": must be " + (o.strict ? "> " : ">= ") + name(lo) + " = " + describe_value(a);
   }
 

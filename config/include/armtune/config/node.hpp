@@ -36,6 +36,8 @@ class ConfigNode {
   ConfigNode child(const std::string& key) const;  // a required sub-table
   std::optional<ConfigNode> child_optional(const std::string& key) const;
   std::vector<ConfigNode> table_array(const std::string& key) const;  // [[key]] (may be empty)
+  // True when the value at `key` was set with --set.
+  bool overridden(const std::string& key) const;
   // Marks a key (and, for a table, everything below it) as read without reading it.
   void mark_used(const std::string& key) const;
   std::vector<std::string> keys() const;
