@@ -73,26 +73,13 @@ StopCriteria paper_budget() {
   return stop;
 }
 
-void BM_aspso(benchmark::State& state) {
-  AspsoSettings s;
+// A whole run of a swarm optimiser at the paper's budget on one thread.
+template <class Optimizer, class Settings>
+void BM_swarm(benchmark::State& state) {
+  Settings s;
   s.swarm_size = kSwarm;
   s.threads = 1;
-  AspsoOptimizer opt(s);
-  const SphereObjective f;
-  OptimizationResult r;
-  std::uint64_t seed = 1;
-  for (auto _ : state) {
-    r = opt.minimize(f, paper_budget(), seed++);
-    benchmark::DoNotOptimize(std::as_const(r.best_value));
-  }
-  set_counters(state, r.evaluations, r.best_value);
-}
-
-void BM_pso(benchmark::State& state) {
-  PsoSettings s;
-  s.swarm_size = kSwarm;
-  s.threads = 1;
-  PsoOptimizer opt(s);
+  Optimizer opt(s);
   const SphereObjective f;
   OptimizationResult r;
   std::uint64_t seed = 1;
@@ -104,8 +91,8 @@ void BM_pso(benchmark::State& state) {
 }
 
 BENCHMARK(BM_objective_only)->Name("optimiser/objective_only")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_aspso)->Name("optimiser/aspso")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_pso)->Name("optimiser/pso")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_swarm<AspsoOptimizer, AspsoSettings>)->Name("optimiser/aspso")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_swarm<PsoOptimizer, PsoSettings>)->Name("optimiser/pso")->Unit(benchmark::kMicrosecond);
 
 #ifdef ARMTUNE_BENCH_HAVE_PAGMO
 // The same function as a pagmo user-defined problem.

@@ -158,8 +158,7 @@ void register_compare(Registry& r) {
   CLI::App* sub = r.app->add_subcommand(
       "compare", "Run ITSMC, ST-ITSMC, RBF-IITSMC (and the tuned RBF-IITSMC with --params) on one scenario");
   sub->add_option("--config", o->x.config, "Experiment config (TOML)")->required();
-  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  add_plant_option(sub, o->x.plant);
   sub->add_option("--params", o->x.params, "Tuned RBF-IITSMC parameters (best_params.toml of `armtune tune`)");
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_option("--threads", o->threads, "Schemes run in parallel (default 0: every core)");

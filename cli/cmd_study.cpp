@@ -135,8 +135,7 @@ void register_study(Registry& r) {
   sub->add_option("--seed-base", o->seed_base, "Seed base S (default: study.seed_base, else the config's seed)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
-  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot.png (Fig. 15) and convergence.png (Fig. 14)");
   add_set_option(sub, o->x.sets);

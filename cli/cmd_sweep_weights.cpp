@@ -84,7 +84,7 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   std::vector<TuneJob> jobs;
   for (const WeightCase& c : cases) {
     ExperimentArgs a = o.x;
-    if (!c.weight.empty()) a.sets.push_back("cost." + c.weight + "=" + exact_number(c.weights[weight_index(c.weight)]));
+    if (!c.weight.empty()) a.sets.push_back("cost." + c.weight + "=" + format_toml_float(c.weights[weight_index(c.weight)]));
     loads.push_back(std::make_unique<Loaded>(load_config(a)));
     const Loaded& lc = *loads.back();
     for (std::size_t r = 1; r <= sw.runs; ++r) {
@@ -158,8 +158,7 @@ void register_sweep_weights(Registry& r) {
   sub->add_option("--seed-base", o->seed_base, "Seed base S (default: sweep_weights.seed_base, else the config's seed)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
-  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write tradeoff.png (MAE against chattering per case)");
   add_set_option(sub, o->x.sets);

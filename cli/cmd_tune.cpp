@@ -73,8 +73,7 @@ void register_tune(Registry& r) {
   sub->add_option("--budget", o->budget,
                   "Evaluation budget (default: tuning.budget; given here it replaces the iteration cap)");
   sub->add_option("--threads", o->threads, "Evaluation threads (default: tuning.threads; 0 = every core)");
-  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");
   add_set_option(sub, o->x.sets);

@@ -39,6 +39,8 @@ struct ExperimentArgs {
   std::string params;
   std::vector<std::string> sets;
 };
+// Adds --plant (analytic | ode), which replaces the config's plant.kind.
+void add_plant_option(CLI::App* sub, std::string& plant);
 // Adds --config (required), --plant, --set and, when `with_controller`, --controller and
 // --params.
 void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller);

@@ -58,14 +58,6 @@ std::string optimizer_dir_name(const std::string& optimizer) {
   return s;
 }
 
-std::string exact_number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  std::string s(buf);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float
-  return s;
-}
-
 nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nlohmann::json& extra) {
   nlohmann::json config = nlohmann::json::parse(x.doc->to_json());
   for (const char* k : {"base", "study", "sweep_weights", "sweep_boundary"}) config.erase(k);

@@ -67,7 +67,4 @@ FinishedRun read_run(const std::string& dir);
 // Best-so-far curves of dir/convergence.csv: (x = iteration, x = evaluations).
 std::pair<StepCurve, StepCurve> read_convergence_curves(const std::string& dir);
 
-// "%.17g" (a number that reads back to the same double), for --set values.
-std::string exact_number(double v);
-
 }  // namespace armtune::cli

@@ -10,14 +10,12 @@
 #include <stdexcept>
 #include <utility>
 
+#include "armtune/config/format.hpp"
+
 namespace armtune {
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string num(double v) { return format_exact(v); }
 
 void require_alpha_delta(const char* where, double alpha, double delta) {
   if (!(std::isfinite(alpha) && alpha > 0.0 && alpha < 1.0)) {

@@ -4,19 +4,15 @@
 
 namespace armtune {
 
-const char* to_string(SwarmState state) {
-  switch (state) {
-    case SwarmState::exploration:
-      return "exploration";
-    case SwarmState::exploitation:
-      return "exploitation";
-    case SwarmState::convergence:
-      return "convergence";
-    case SwarmState::stagnation:
-      return "stagnation";
-  }
-  return "-";
+const EnumTable<SwarmState>& swarm_state_names() {
+  static const EnumTable<SwarmState> table{{SwarmState::exploration, "exploration"},
+                                           {SwarmState::exploitation, "exploitation"},
+                                           {SwarmState::convergence, "convergence"},
+                                           {SwarmState::stagnation, "stagnation"}};
+  return table;
 }
+
+const char* to_string(SwarmState state) { return swarm_state_names().to_string(state); }
 
 SwarmState aspso_state(double d_hat, std::size_t stall_count, const AspsoSettings& settings) {
   if (d_hat > settings.theta_hi) return SwarmState::exploration;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 
+#include "armtune/config/enum_table.hpp"
 #include "armtune/optimisers/optimizer.hpp"
 #include "armtune/optimisers/settings.hpp"
 
@@ -15,7 +16,9 @@ namespace armtune {
 
 enum class SwarmState { exploration, exploitation, convergence, stagnation };
 
-// "exploration" | "exploitation" | "convergence" | "stagnation".
+// The one string table: "exploration" | "exploitation" | "convergence" | "stagnation" (the
+// record's state column).
+const EnumTable<SwarmState>& swarm_state_names();
 const char* to_string(SwarmState state);
 
 // SPEC §7 state table. d_hat: normalised diversity in [0,1]; stall_count: c, iterations
