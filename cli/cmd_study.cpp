@@ -1,5 +1,5 @@
 // armtune study: K seeded runs per optimiser at one budget, summarised with rank tests against
-// ASPSO (paper Table 4, Fig. 14–15; SPEC §8 "Optimiser study"; issue 5).
+// ASPSO (paper Table 4, Fig. 14–15; method.md §8.5; issue 5).
 #include <cstdio>
 #include <memory>
 

@@ -1,4 +1,4 @@
-// armtune sweep-boundary: boundary-layer sensitivity (SPEC §8, issue 6; the paper's Figs. 9–10).
+// armtune sweep-boundary: boundary-layer sensitivity (method.md §8.2–8.3, issue 6; the paper's Figs. 9–10).
 // Simulates the selected law (parameters from the config, or --params) for log-spaced values of
 // δ (the surface's layer) or Φ (the reaching law's layer, a common multiplier on the configured
 // per-joint vector), records steady-state MAE and chattering amplitude per joint, and fits each

@@ -1,4 +1,4 @@
-// Tables of the optimiser study and the cost-weight sweep (SPEC §8), on small hand-made samples
+// Tables of the optimiser study and the cost-weight sweep (method.md §8.4–§8.6), on small hand-made samples
 // whose answers are worked out by hand in the comments: type-7 quantiles, the exact and the
 // tie-corrected normal Mann–Whitney p, A12, the median/IQR bands of step curves, the seeds
 // (SplitMix64's published first outputs) and the [study] / [sweep_weights] readers.

@@ -1,4 +1,4 @@
-// Settings validation and the factory (SPEC §7, STYLE "Interfaces"): a bad value throws
+// Settings validation and the factory (method.md §7, STYLE "Interfaces"): a bad value throws
 // std::invalid_argument naming the field; unknown optimiser names list the allowed ones.
 #include <gtest/gtest.h>
 
@@ -37,7 +37,7 @@ TEST(OptimiserSettings, DefaultsAreValid) {
   EXPECT_NO_THROW(s.pso.validate());
   EXPECT_NO_THROW(s.nlopt.validate());
   EXPECT_NO_THROW(StopCriteria{}.validate());
-  // SPEC §7 defaults.
+  // method.md §7.3–§7.5 defaults.
   EXPECT_EQ(s.aspso.swarm_size, 60u);
   EXPECT_EQ(s.aspso.theta_hi, 0.3);
   EXPECT_EQ(s.aspso.theta_lo, 0.05);

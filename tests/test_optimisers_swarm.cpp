@@ -1,4 +1,4 @@
-// ASPSO and standard PSO (SPEC §7): the pieces against their formulas and independent
+// ASPSO and standard PSO (method.md §7.2–§7.4): the pieces against their formulas and independent
 // implementations, the state machine and DE branch on constructed landscapes, determinism
 // across seeds and thread counts, and exactness of early termination.
 #include <gtest/gtest.h>
@@ -252,7 +252,7 @@ TEST(SwarmRuns, EarlyTerminationIsExactAndSavesWork) {
 }
 
 TEST(SwarmRuns, AllFourStatesOnRastrigin) {
-  // SPEC §7: θ = 0.3/0.05 visits all four states on the usual 15-D test functions.
+  // method.md §7.3: θ = 0.3/0.05 visits all four states on the usual 15-D test functions.
   std::set<std::string> seen;
   AspsoSettings s;
   s.threads = 1;

@@ -1,4 +1,4 @@
-// Experiment config validation (SPEC §5–6, issue 2): every bad value stops with one message that
+// Experiment config validation (method.md §4.5, issue 2): every bad value stops with one message that
 // names the file, the dotted key and what is allowed; unknown keys (top-level and nested) are
 // rejected; parameter files are checked against the law and their errors name the params file.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Numeric checks of Theorem 1 / Corollary 1 (SPEC §2, §8). See bounds.hpp.
+// Numeric checks of Theorem 1 / Corollary 1 (method.md §2.1, §8.1). See bounds.hpp.
 #include "armtune/analysis/bounds.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Ceres fits of sensitivity curves (SPEC §8). See curve_fit.hpp.
+// Ceres fits of sensitivity curves (method.md §8.3). See curve_fit.hpp.
 #include "armtune/analysis/curve_fit.hpp"
 
 #include <ceres/ceres.h>

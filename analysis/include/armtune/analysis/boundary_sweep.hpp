@@ -2,7 +2,7 @@
 // fixed for log-spaced values of one boundary-layer width, record steady-state MAE and
 // chattering amplitude per joint, and fit each curve with Ceres (curve_fit.hpp).
 //
-// The two widths (SPEC §2–§4):
+// The two widths (method.md §2.1, §3.5):
 //   "delta": δ of φ_δ in the IITSMC surface (rbf-iitsmc only), a scalar; the swept value is
 //            x_k = m_k·δ₀ on every joint.
 //   "Phi":   Φ of sat(s/Φ) in the exponential reaching law (itsmc, rbf-iitsmc), per joint; the
@@ -49,7 +49,7 @@ struct BoundarySweepPoint {
   std::vector<double> value;          // x_kj per joint (n), unit of e (delta) or of s (Phi)
   std::string status = "ok";          // RunResult::status ("ok" | "diverged" | "truncated")
   std::string reason;                 // why a run stopped early
-  double J = 0.0;                     // SPEC §6 cost of the run
+  double J = 0.0;                     // method.md §6 cost of the run
   std::vector<JointMetrics> metrics;  // per joint (n); empty if the run did not record them
   double wall_seconds = 0.0;          // s, this point's run
 };

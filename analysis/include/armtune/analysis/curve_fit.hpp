@@ -1,4 +1,4 @@
-// Ceres least-squares fits of sensitivity curves (SPEC §8 "Boundary-layer sensitivity"):
+// Ceres least-squares fits of sensitivity curves (method.md §8.3):
 // e.g. steady MAE or chattering amplitude y against a boundary-layer width x (δ or Φ).
 //
 // Models (selected by name):

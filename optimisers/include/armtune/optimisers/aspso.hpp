@@ -1,4 +1,4 @@
-// ASPSO, the paper's state-aware adaptive PSO (SPEC §7). The swarm loop, its order of
+// ASPSO, the paper's state-aware adaptive PSO (method.md §7.3). The swarm loop, its order of
 // operations, initialisation and DE/rand/1 move are documented in swarm_core.hpp; this file
 // adds what makes it ASPSO: the state machine on the normalised diversity d̂ and the stagnation
 // counter c, and the adaptive coefficients.
@@ -21,7 +21,7 @@ enum class SwarmState { exploration, exploitation, convergence, stagnation };
 const EnumTable<SwarmState>& swarm_state_names();
 const char* to_string(SwarmState state);
 
-// SPEC §7 state table. d_hat: normalised diversity in [0,1]; stall_count: c, iterations
+// method.md §7.3 state table (7.4). d_hat: normalised diversity in [0,1]; stall_count: c, iterations
 // without a strict improvement of gbest since the last reset.
 //   d̂ > θ_hi → exploration; θ_lo < d̂ ≤ θ_hi → exploitation;
 //   d̂ ≤ θ_lo and c < c_max → convergence; d̂ ≤ θ_lo and c ≥ c_max → stagnation.
@@ -33,7 +33,7 @@ struct SwarmCoefficients {
   double c2 = 0.0;  // social (towards gbest)
 };
 
-// SPEC §7 adaptive branch: w = w_min + (w_max − w_min) d̂, c1 = c1_min + (c1_max − c1_min) d̂,
+// method.md §7.3 (7.5): w = w_min + (w_max − w_min) d̂, c1 = c1_min + (c1_max − c1_min) d̂,
 // c2 = c2_max − (c2_max − c2_min) d̂. High diversity: inertia and self-trust; low: follow gbest.
 SwarmCoefficients aspso_coefficients(double d_hat, const AspsoSettings& settings);
 

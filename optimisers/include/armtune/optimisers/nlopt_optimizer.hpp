@@ -1,4 +1,4 @@
-// NLopt global baselines behind the Optimizer interface (SPEC §7): GN_DIRECT_L, GN_CRS2_LM,
+// NLopt global baselines behind the Optimizer interface (method.md §7.5): GN_DIRECT_L, GN_CRS2_LM,
 // GN_ISRES, GN_ESCH and GN_MLSL_LDS with a local LN_BOBYQA, on the box [0,1]^D.
 //
 // - The handle is an nlopt::opt (RAII) created per run; bounds [0,1]^D; maxeval = the budget.

@@ -1,4 +1,4 @@
-// One interface for every optimiser (SPEC §7): ASPSO, standard PSO and the NLopt global
+// One interface for every optimiser (method.md §7.1): ASPSO, standard PSO and the NLopt global
 // baselines all minimise an `armtune::Objective` on the normalised box [0,1]^D, from an
 // explicit seed, and return the best point, a stop reason and one record per iteration.
 #pragma once
@@ -77,7 +77,7 @@ struct IterationRecord {
   // is only ever replaced by an untruncated value). NLopt: mean of the costs evaluated in this
   // pseudo-iteration (exact; NLopt never passes a finite bound).
   double mean = 0.0;
-  double diversity = kNotApplicable;  // normalised diversity d̂ in [0,1] (SPEC §7) or N/A
+  double diversity = kNotApplicable;  // normalised diversity d̂ in [0,1] (method.md §7.2) or N/A
   std::string state = "-";            // "exploration" | "exploitation" | "convergence" | "stagnation" | "-"
   double w = kNotApplicable;          // inertia used for this iteration's move, or N/A
   double c1 = kNotApplicable;         // cognitive coefficient used, or N/A

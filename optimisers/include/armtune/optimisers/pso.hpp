@@ -1,4 +1,4 @@
-// Standard PSO baseline (SPEC §7): the swarm loop of swarm_core.hpp (same initialisation,
+// Standard PSO baseline (method.md §7.4): the swarm loop of swarm_core.hpp (same initialisation,
 // velocity clamp, bound handling and budget as ASPSO) with a linearly falling inertia and fixed
 // c1, c2, and no DE move. Records carry d̂ (for comparison), state "-", w, c1, c2.
 #pragma once

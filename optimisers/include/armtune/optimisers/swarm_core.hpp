@@ -1,4 +1,4 @@
-// The particle-swarm machinery ASPSO and standard PSO share (SPEC §7): initialisation,
+// The particle-swarm machinery ASPSO and standard PSO share (method.md §7.2): initialisation,
 // velocity update, velocity clamp, bound handling, the DE/rand/1 stagnation move, parallel
 // evaluation with per-particle bounds, pbest/gbest bookkeeping, stop criteria and the log.
 // The two optimisers differ only in how they choose each iteration's coefficients (a
@@ -80,7 +80,7 @@ OptimizationResult run_swarm(const Objective& objective, const StopCriteria& sto
                              const IterationCallback& cb, const SwarmSettings& swarm, const SwarmPlanner& planner,
                              const DeMutation& mutation = {});
 
-// D = (1/N) Σ_i ‖x_i − x̄‖² (SPEC §7). positions: n × d values, row-major.
+// D = (1/N) Σ_i ‖x_i − x̄‖² (method.md §7.2). positions: n × d values, row-major.
 double swarm_diversity(const double* positions, std::size_t n, std::size_t d);
 
 // Applies bound handling to one coordinate: x to [0,1]; v (its velocity component) zeroed by

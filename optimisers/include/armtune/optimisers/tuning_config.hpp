@@ -1,5 +1,5 @@
 // The [tuning] table of an experiment config: the optimiser, its settings, the stopping rule
-// and the parameter space (SPEC §6–7). Every value validated on load.
+// and the parameter space (method.md §6.5, §7). Every value validated on load.
 #pragma once
 
 #include <string>
