@@ -38,8 +38,8 @@ void BM_closed_loop_run(benchmark::State& state, const std::string& kind, Integr
     r = loop.run(spec, options);
     benchmark::DoNotOptimize(std::as_const(r.J));  // const: GB 1.7's non-const overload ("+r") garbles doubles
   }
-  if (r.status != "ok") {
-    state.SkipWithError(("run ended " + r.status + ": " + r.reason).c_str());
+  if (r.status != RunStatus::ok) {
+    state.SkipWithError((std::string("run ended ") + run_status_to_string(r.status) + ": " + r.reason).c_str());
     return;
   }
   state.counters["steps"] = static_cast<double>(r.ticks);
@@ -67,7 +67,7 @@ struct ControllerFixture {
   }
 };
 
-void BM_controller_tick(benchmark::State& state, const std::string& law) {
+void BM_controller_tick(benchmark::State& state, Law law) {
   static const ControllerFixture f;
   const Experiment& x = paper_experiment("analytic", Integrator::ode3);
   const RecordedRun& run = recorded_ct_run();
@@ -106,11 +106,11 @@ void BM_controller_tick(benchmark::State& state, const std::string& law) {
         ->Iterations(1)
         ->Unit(benchmark::kMillisecond);
   }
-  for (const char* law : {"rbf-iitsmc", "computed-torque"}) {
-    std::string name = law;
+  for (Law law : {Law::rbf_iitsmc, Law::computed_torque}) {
+    std::string name = law_to_string(law);
     for (char& ch : name)
       if (ch == '-') ch = '_';
-    benchmark::RegisterBenchmark(("controller/" + name + "_tick").c_str(), BM_controller_tick, std::string(law));
+    benchmark::RegisterBenchmark(("controller/" + name + "_tick").c_str(), BM_controller_tick, law);
   }
   return true;
 }();

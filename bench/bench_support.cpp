@@ -74,7 +74,7 @@ void run_ct_impl(const Experiment& x, Stepper& stepper, long ticks, RowMatrix& q
     throw std::invalid_argument("run_computed_torque: tau_log must be ticks x n");
   if (dq_log && (dq_log->rows() != ticks + 1 || dq_log->cols() != n))
     throw std::invalid_argument("run_computed_torque: dq_log must be (ticks + 1) x n");
-  std::unique_ptr<Controller> law = make_controller(x.controllers.at("computed-torque"), x.nominal, h);
+  std::unique_ptr<Controller> law = make_controller(x.controllers.at(Law::computed_torque), x.nominal, h);
   Eigen::VectorXd q_d(n), dq_d(n), ddq_d(n), tau(n);
   x.scenario.reference.evaluate(0.0, q_d, dq_d, ddq_d);
   const Eigen::VectorXd q0 = q_d + x.scenario.initial_error;

@@ -29,7 +29,7 @@ struct ThroughputFixture {
   std::vector<double> serial;  // worker-0 values of every point, evaluated one by one
   ThroughputFixture() {
     const Experiment& x = paper_experiment("analytic", Integrator::ode3, 1.0);
-    const ControllerSpec& hand = x.controllers.at("rbf-iitsmc");
+    const RbfIitsmcParams& hand = std::get<RbfIitsmcParams>(x.controllers.at(Law::rbf_iitsmc).params);
     const int n = x.nominal.dof();
     std::vector<ParameterDef> defs;
     auto add = [&defs](const char* name, int joint, double lo, double hi) {
@@ -44,8 +44,8 @@ struct ThroughputFixture {
     add("ki", -1, 0.8 * hand.ki[0], 1.2 * hand.ki[0]);
     add("mu", -1, 0.45, 0.55);
     for (int j = 0; j < n; ++j) add("eta", j, 0.8 * hand.eta[j], 1.2 * hand.eta[j]);
-    for (int j = 0; j < n; ++j) add("gamma", j, 0.8 * hand.rbf.gamma[j], 1.2 * hand.rbf.gamma[j]);
-    cost = std::make_unique<TuningCost>(x, ParameterSpace("rbf-iitsmc", n, defs), 2);
+    for (int j = 0; j < n; ++j) add("gamma", j, 0.8 * hand.gamma[j], 1.2 * hand.gamma[j]);
+    cost = std::make_unique<TuningCost>(x, ParameterSpace(Law::rbf_iitsmc, n, defs), 2);
     const std::size_t D = cost->dimension();
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> u(0.0, 1.0);

@@ -69,15 +69,18 @@ std::string table(const std::vector<SchemeResult>& res, int n, bool markdown, bo
       std::snprintf(buf, sizeof(buf), markdown ? " %.3e |" : " %11.3e", v);
       os << buf;
     }
-    if (s.r.status != "ok") os << (markdown ? " " : "  ") << "(" << s.r.status << ": " << s.r.reason << ")";
+    if (s.r.status != RunStatus::ok)
+      os << (markdown ? " " : "  ") << "(" << run_status_to_string(s.r.status) << ": " << s.r.reason << ")";
     os << "\n";
   }
   return os.str();
 }
 
 int run_compare(const CompareOptions& o) {
-  std::vector<Scheme> schemes = {{"itsmc", "itsmc", ""}, {"st-itsmc", "st-itsmc", ""}, {"rbf-iitsmc", "rbf-iitsmc", ""}};
-  if (!o.x.params.empty()) schemes.push_back({"tuned", "rbf-iitsmc", o.x.params});
+  std::vector<Scheme> schemes;
+  for (Law law : {Law::itsmc, Law::st_itsmc, Law::rbf_iitsmc})
+    schemes.push_back({law_to_string(law), law_to_string(law), ""});
+  if (!o.x.params.empty()) schemes.push_back({"tuned", law_to_string(Law::rbf_iitsmc), o.x.params});
   // Load (and validate) every scheme's experiment before anything runs or is written.
   std::vector<SchemeResult> res;
   for (const Scheme& s : schemes) {
@@ -87,9 +90,10 @@ int run_compare(const CompareOptions& o) {
     res.push_back({s, load_config(a).x, {}, 0.0});
   }
   const int n = res.front().x.nominal.dof();
-  const unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads)
-                                         : std::max(1u, std::thread::hardware_concurrency());
-  Progress all("compare " + std::to_string(res.size()) + " schemes on the " + res.front().x.plant.kind + " plant");
+  const unsigned threads =
+      o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
+  Progress all("compare " + std::to_string(res.size()) + " schemes on the " +
+               std::string(plant_kind_to_string(res.front().x.plant.kind)) + " plant");
   std::size_t next = 0, finished = 0;
   while (next < res.size()) {
     std::vector<std::future<void>> batch;
@@ -134,8 +138,8 @@ int run_compare(const CompareOptions& o) {
                          "\n## Chattering amplitude (peak-to-peak), N m\n\n" + table(res, n, true, true);
   write_file_atomic(o.out + "/compare.md", md);
 
-  std::printf("Steady-state MAE per joint, rad (paper Table 3), %s plant\n%s\n", res.front().x.plant.kind.c_str(),
-              table(res, n, false, false).c_str());
+  std::printf("Steady-state MAE per joint, rad (paper Table 3), %s plant\n%s\n",
+              plant_kind_to_string(res.front().x.plant.kind), table(res, n, false, false).c_str());
   std::printf("Chattering amplitude (peak-to-peak of tau minus its moving average), N m\n%s\n",
               table(res, n, false, true).c_str());
   std::printf("Markdown:\n\n%s\n", md.c_str());
@@ -151,7 +155,7 @@ int run_compare(const CompareOptions& o) {
     std::printf("figure %s\n", plot_mae_bars(o.out).c_str());
   }
   for (const auto& s : res)
-    if (s.r.status != "ok") return 1;
+    if (s.r.status != RunStatus::ok) return 1;
   return 0;
 }
 
@@ -162,8 +166,7 @@ void register_compare(Registry& r) {
   CLI::App* sub = r.app->add_subcommand(
       "compare", "Run ITSMC, ST-ITSMC, RBF-IITSMC (and the tuned RBF-IITSMC with --params) on one scenario");
   sub->add_option("--config", o->x.config, "Experiment config (TOML)")->required();
-  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  add_plant_option(sub, o->x.plant);
   sub->add_option("--params", o->x.params, "Tuned RBF-IITSMC parameters (best_params.toml of `armtune tune`)");
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_option("--threads", o->threads, "Schemes run in parallel (default: all cores)");

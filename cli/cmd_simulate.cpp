@@ -26,35 +26,26 @@ int run_simulate(const SimulateOptions& o) {
   RunOptions ro;
   ro.record = true;
   ro.decimation = x.decimation;
-  Progress progress("simulate " + x.controller + " on the " + x.plant.kind + " plant, " +
-                    std::to_string(x.scenario.horizon) .substr(0, 5) + " s");
+  const std::string law = law_to_string(x.controller), plant = plant_kind_to_string(x.plant.kind);
+  Progress progress("simulate " + law + " on the " + plant + " plant, " +
+                    std::to_string(x.scenario.horizon).substr(0, 5) + " s");
   ro.progress = [&](double f) { progress.update(f); };
   const RunResult r = loop.run(x.selected(), ro);
   const double wall = progress.elapsed();
-  progress.done(r.status);
+  progress.done(run_status_to_string(r.status));
 
   nlohmann::json rec = record_head("simulate", x);
   rec["params_file"] = o.x.params;
-  rec["parameters"] = nlohmann::json::object();
-  for (const std::string& name : tunable_parameters(x.controller)) {
-    const ControllerSpec& s = x.selected();
-    if (is_per_joint(x.controller, name)) {
-      std::vector<double> v;
-      for (int i = 0; i < x.nominal.dof(); ++i) v.push_back(get_parameter(s, name, i));
-      rec["parameters"][name] = v;
-    } else {
-      rec["parameters"][name] = get_parameter(s, name, -1);
-    }
-  }
+  rec["parameters"] = params_json(x.selected(), x.nominal.dof());
   rec.update(result_json(r));
   rec["wall_seconds"] = wall;
   rec["us_per_tick"] = r.ticks > 0 ? 1e6 * wall / static_cast<double>(r.ticks) : 0.0;
   write_file_atomic(o.out + "/timeseries.csv", timeseries_csv(r.trace));
   write_file_atomic(o.out + "/record.json", rec.dump(2) + "\n");
 
-  std::printf("%s on the %s plant: %s%s%s, J = %.6g (J_ss %.4g, J_tv %.4g, J_os %.4g, J_ts %.4g)\n",
-              x.controller.c_str(), x.plant.kind.c_str(), r.status.c_str(), r.reason.empty() ? "" : ": ",
-              r.reason.c_str(), r.J, r.cost.J_ss, r.cost.J_tv, r.cost.J_os, r.cost.J_ts);
+  std::printf("%s on the %s plant: %s%s%s, J = %.6g (J_ss %.4g, J_tv %.4g, J_os %.4g, J_ts %.4g)\n", law.c_str(),
+              plant.c_str(), run_status_to_string(r.status), r.reason.empty() ? "" : ": ", r.reason.c_str(), r.J,
+              r.cost.J_ss, r.cost.J_tv, r.cost.J_os, r.cost.J_ts);
   std::printf("%-6s %12s %12s %12s %12s %12s %12s\n", "joint", "max|e|", "mae_ss", "max|e|_ss", "chatter_pp",
               "recovery_s", "max|tau|");
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
@@ -62,13 +53,13 @@ int run_simulate(const SimulateOptions& o) {
     std::printf("%-6zu %12.4e %12.4e %12.4e %12.4e %12.4f %12.4f\n", i + 1, m.max_abs_e, m.mae_ss, m.max_abs_e_ss,
                 m.chatter_pp, m.recovery_time, m.max_abs_tau);
   }
-  std::printf("wrote %s/record.json and %s/timeseries.csv (%.2f s wall, %.2f us per control tick)\n",
-              o.out.c_str(), o.out.c_str(), wall, rec["us_per_tick"].get<double>());
+  std::printf("wrote %s/record.json and %s/timeseries.csv (%.2f s wall, %.2f us per control tick)\n", o.out.c_str(),
+              o.out.c_str(), wall, rec["us_per_tick"].get<double>());
   if (o.plots) {
-    const std::vector<std::string> figs = plot_run(o.out, x.controller, x.nominal.dof(), x.scenario.impact_times());
+    const std::vector<std::string> figs = plot_run(o.out, law, x.nominal.dof(), x.scenario.impact_times());
     for (const auto& f : figs) std::printf("figure %s\n", f.c_str());
   }
-  return r.status == "ok" ? 0 : 1;
+  return r.status == RunStatus::ok ? 0 : 1;
 }
 
 }  // namespace

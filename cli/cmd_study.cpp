@@ -60,7 +60,8 @@ int run_study(const StudyOptions& o) {
     }
   }
   std::fprintf(stderr, "study: %zu optimisers x %zu runs, budget %zu evaluations each, %s plant, output %s\n",
-               sc.optimizers.size(), sc.runs, base.stop.max_evaluations, l.x.plant.kind.c_str(), o.out.c_str());
+               sc.optimizers.size(), sc.runs, base.stop.max_evaluations, plant_kind_to_string(l.x.plant.kind),
+               o.out.c_str());
   run_jobs(jobs, "study");
 
   // Everything below is read back from the run directories, so a resumed study writes the same
@@ -92,16 +93,16 @@ int run_study(const StudyOptions& o) {
   }
   const std::vector<StudyRow> rows = summarize_study(samples, "aspso");
   const std::string context =
-      "Config `" + o.x.config + "` on the " + l.x.plant.kind + " plant; " + std::to_string(sc.runs) +
-      " runs per optimiser, budget " + std::to_string(base.stop.max_evaluations) +
+      "Config `" + o.x.config + "` on the " + std::string(plant_kind_to_string(l.x.plant.kind)) + " plant; " +
+      std::to_string(sc.runs) + " runs per optimiser, budget " + std::to_string(base.stop.max_evaluations) +
       " evaluations per run. Run r uses seed splitmix64(seed_base XOR splitmix64(r)) with seed_base = " +
-      std::to_string(sc.seed_base) +
-      ", the same for every optimiser (common random numbers). Settings fingerprint " + fp + ".";
+      std::to_string(sc.seed_base) + ", the same for every optimiser (common random numbers). Settings fingerprint " +
+      fp + ".";
   write_file_atomic(o.out + "/summary.csv", study_summary_csv(rows));
   write_file_atomic(o.out + "/summary.md", study_summary_markdown(rows, "aspso", context));
 
-  std::printf("%-20s %4s %12s %12s %12s %10s %12s %11s %9s %6s\n", "optimizer", "runs", "best", "median", "mean",
-              "std", "worst", "J1 MAE", "p", "A12");
+  std::printf("%-20s %4s %12s %12s %12s %10s %12s %11s %9s %6s\n", "optimizer", "runs", "best", "median", "mean", "std",
+              "worst", "J1 MAE", "p", "A12");
   for (const StudyRow& r : rows) {
     std::printf("%-20s %4zu %12.6g %12.6g %12.6g %10.4g %12.6g %11.4e ", r.optimizer.c_str(), r.cost.n, r.cost.best,
                 r.cost.median, r.cost.mean, r.cost.std, r.cost.worst, r.mae1_mean);
@@ -133,8 +134,7 @@ void register_study(Registry& r) {
   sub->add_option("--seed-base", o->seed_base, "Seed base S (default: study.seed_base, else the config's seed)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
-  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot.png (Fig. 15) and convergence.png (Fig. 14)");
   add_set_option(sub, o->x.sets);

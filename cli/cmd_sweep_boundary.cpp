@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "armtune/analysis/boundary_sweep.hpp"
+#include "armtune/config/format.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
-#include "armtune/config/format.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -111,7 +111,7 @@ std::string points_table(const BoundarySweep& sw) {
       os << e3(p.metrics[0].mae_ss) << " | " << e3(p.metrics[0].chatter_pp) << " | " << g4(p.metrics[0].recovery_time);
     else
       os << "– | – | –";
-    os << " | " << p.status << (p.reason.empty() ? "" : ": " + p.reason) << " |\n";
+    os << " | " << run_status_to_string(p.status) << (p.reason.empty() ? "" : ": " + p.reason) << " |\n";
   }
   return os.str();
 }
@@ -138,8 +138,8 @@ std::string sweep_csv(const BoundarySweep& sw) {
     for (std::size_t j = 0; j < p.value.size(); ++j) {
       const JointMetrics m = j < p.metrics.size() ? p.metrics[j] : JointMetrics{};
       std::snprintf(buf, sizeof buf, "%zu,%.12g,%zu,%.12g,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4f\n", p.index,
-                    p.multiplier, j + 1, p.value[j], p.status.c_str(), m.mae_ss, m.chatter_pp, m.recovery_time,
-                    m.max_abs_e_ss, m.torque_tv, p.J, p.wall_seconds);
+                    p.multiplier, j + 1, p.value[j], run_status_to_string(p.status), m.mae_ss, m.chatter_pp,
+                    m.recovery_time, m.max_abs_e_ss, m.torque_tv, p.J, p.wall_seconds);
       s += buf;
     }
   return s;
@@ -160,7 +160,7 @@ std::string joint_data(const BoundarySweep& sw, const std::vector<SweepCurveFit>
   os.precision(10);
   os << "$pts" << j << " << EOD\n";
   for (const auto& p : sw.points)
-    if (p.status == "ok" && static_cast<int>(p.metrics.size()) > j)
+    if (p.status == RunStatus::ok && static_cast<int>(p.metrics.size()) > j)
       os << p.value[j] << " " << p.metrics[j].mae_ss << " " << p.metrics[j].chatter_pp << "\n";
   os << "EOD\n";
   const double lo = sw.points.front().value[j], hi = sw.points.back().value[j];
@@ -191,7 +191,7 @@ std::string joint_data(const BoundarySweep& sw, const std::vector<SweepCurveFit>
 std::string tick_format(const BoundarySweep& sw, int j, bool chatter) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, big = 0.0;
   for (const auto& p : sw.points)
-    if (p.status == "ok" && static_cast<int>(p.metrics.size()) > j) {
+    if (p.status == RunStatus::ok && static_cast<int>(p.metrics.size()) > j) {
       const double v = chatter ? p.metrics[j].chatter_pp : p.metrics[j].mae_ss;
       lo = std::min(lo, v), hi = std::max(hi, v), big = std::max(big, std::fabs(v));
     }
@@ -304,7 +304,8 @@ int run_sweep_boundary(SweepOptions o) {
   if (o.out.empty()) o.out = "out/sweep-" + o.sweep.param;
 
   Progress progress("sweep-boundary " + o.sweep.param + ": " + std::to_string(o.sweep.points) + " runs of " +
-                    g4(x.scenario.horizon) + " s, " + x.controller + " on the " + x.plant.kind + " plant");
+                    g4(x.scenario.horizon) + " s, " + law_to_string(x.controller) + " on the " +
+                    std::string(plant_kind_to_string(x.plant.kind)) + " plant");
   const BoundarySweep sw = run_boundary_sweep(x, o.sweep, [&](std::size_t done, std::size_t total) {
     progress.update(static_cast<double>(done) / static_cast<double>(total));
   });
@@ -314,7 +315,7 @@ int run_sweep_boundary(SweepOptions o) {
 
   nlohmann::json fj;
   fj["param"] = sw.param;
-  fj["law"] = sw.law;
+  fj["law"] = law_to_string(sw.law);
   fj["model"] = o.fit.fit.model;
   fj["loss"] = o.fit.fit.loss;
   fj["relative_loss_scale"] = o.fit.relative_loss_scale;
@@ -339,15 +340,16 @@ int run_sweep_boundary(SweepOptions o) {
     rec["points"].push_back({{"index", p.index},
                              {"multiplier", p.multiplier},
                              {"value", p.value},
-                             {"status", p.status},
+                             {"status", run_status_to_string(p.status)},
                              {"reason", p.reason},
                              {"J", jnum(p.J)},
                              {"wall_seconds", p.wall_seconds}});
   rec["wall_seconds"] = wall;
 
   const std::string title = sw.param == "delta" ? "surface boundary layer δ" : "reaching-law boundary layer Φ";
-  const std::string md = "## Sweep of the " + title + " (" + sw.law + ", " + x.plant.kind + " plant, " +
-                         g4(x.scenario.horizon) + " s)\n\n" + points_table(sw) + "\n## Fits of " + o.fit.fit.model +
+  const std::string md = "## Sweep of the " + title + " (" + std::string(law_to_string(sw.law)) + ", " +
+                         std::string(plant_kind_to_string(x.plant.kind)) + " plant, " + g4(x.scenario.horizon) +
+                         " s)\n\n" + points_table(sw) + "\n## Fits of " + o.fit.fit.model +
                          " models (x = " + (sw.param == "delta" ? "δ" : "multiplier·Φ_j") + ")\n\n" +
                          fits_table(fits, o.fit.fit.model);
   write_file_atomic(o.out + "/sweep.csv", sweep_csv(sw));
@@ -358,7 +360,7 @@ int run_sweep_boundary(SweepOptions o) {
   if (o.plots)
     for (const auto& f : plot_sweep(o.out, sw, fits, o.fit.fit.model)) std::printf("figure %s\n", f.c_str());
   for (const auto& p : sw.points)
-    if (p.status != "ok") return 1;
+    if (p.status != RunStatus::ok) return 1;
   return 0;
 }
 

@@ -59,8 +59,8 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   TuningConfig base_t = *l.tuning;
   override_tuning(base_t, sw.optimizer, o.budget, o.threads);
 
-  const nlohmann::json settings = run_settings(
-      l.x, base_t, {{"seed_base", sw.seed_base}, {"optimizer", sw.optimizer}, {"perturb", sw.perturb}});
+  const nlohmann::json settings =
+      run_settings(l.x, base_t, {{"seed_base", sw.seed_base}, {"optimizer", sw.optimizer}, {"perturb", sw.perturb}});
   const std::string fp = settings_fingerprint(settings);
   claim_output_dir(o.out, "sweep-weights", settings);
 
@@ -95,8 +95,10 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
       j.command = "sweep-weights";
       nlohmann::json wj;
       for (std::size_t i = 0; i < 4; ++i) wj[kWeightNames[i]] = c.weights[i];
-      j.extra = {{"fingerprint", fp}, {"case", c.name},         {"weight", c.weight}, {"factor", c.factor},
-                 {"weights", wj},     {"optimizer", sw.optimizer}, {"run", r},        {"seed_base", sw.seed_base},
+      j.extra = {{"fingerprint", fp},  {"case", c.name},
+                 {"weight", c.weight}, {"factor", c.factor},
+                 {"weights", wj},      {"optimizer", sw.optimizer},
+                 {"run", r},           {"seed_base", sw.seed_base},
                  {"seed", j.seed}};
       jobs.push_back(std::move(j));
     }
@@ -116,11 +118,11 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   const std::vector<WeightRow> rows = summarize_weight_sweep(cases);
   char pct[32];
   std::snprintf(pct, sizeof(pct), "%g %%", 100.0 * sw.perturb);
-  const std::string context = "Config `" + o.x.config + "` on the " + l.x.plant.kind + " plant; each case re-tuned by " +
-                              sw.optimizer + " (" + std::to_string(sw.runs) + " run(s), budget " +
-                              std::to_string(base_t.stop.max_evaluations) + ", seed_base " +
-                              std::to_string(sw.seed_base) + "); weights changed by ±" + pct +
-                              ". Settings fingerprint " + fp + ".";
+  const std::string context =
+      "Config `" + o.x.config + "` on the " + std::string(plant_kind_to_string(l.x.plant.kind)) +
+      " plant; each case re-tuned by " + sw.optimizer + " (" + std::to_string(sw.runs) + " run(s), budget " +
+      std::to_string(base_t.stop.max_evaluations) + ", seed_base " + std::to_string(sw.seed_base) +
+      "); weights changed by ±" + pct + ". Settings fingerprint " + fp + ".";
   write_file_atomic(o.out + "/weights.csv", weight_sweep_csv(rows));
   write_file_atomic(o.out + "/weights.md", weight_sweep_markdown(rows, context));
 
@@ -131,8 +133,9 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   std::printf("wrote %s/weights.csv, %s/weights.md and runs/<case>/<r>/\n", o.out.c_str(), o.out.c_str());
   if (o.plots)
     std::printf("figure %s\n",
-                plot_weight_tradeoff(o.out, rows, sw.optimizer + ", ±" + pct + ", " + std::to_string(sw.runs) +
-                                                      " run(s) per case").c_str());
+                plot_weight_tradeoff(o.out, rows,
+                                     sw.optimizer + ", ±" + pct + ", " + std::to_string(sw.runs) + " run(s) per case")
+                    .c_str());
   return 0;
 }
 
@@ -154,8 +157,7 @@ void register_sweep_weights(Registry& r) {
   sub->add_option("--seed-base", o->seed_base, "Seed base S (default: sweep_weights.seed_base, else the config's seed)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
-  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write tradeoff.png (MAE against chattering per case)");
   add_set_option(sub, o->x.sets);

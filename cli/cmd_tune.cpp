@@ -43,19 +43,20 @@ int run_tune(const TuneOptions& o) {
   write_file_atomic(o.out + "/record.json", rec.dump(2) + "\n");
 
   std::printf("%s on the %s plant, seed %llu: best J = %.10g after %zu evaluations (%s), %.1f s wall\n",
-              t.optimizer.c_str(), l.x.plant.kind.c_str(), static_cast<unsigned long long>(seed), res.opt.best_value,
-              res.opt.evaluations, res.opt.stop_reason.c_str(), res.opt.wall_seconds);
+              t.optimizer.c_str(), plant_kind_to_string(l.x.plant.kind), static_cast<unsigned long long>(seed),
+              res.opt.best_value, res.opt.evaluations, res.opt.stop_reason.c_str(), res.opt.wall_seconds);
   const std::vector<std::string> labels = t.space.labels();
   const std::vector<double> phys = t.space.to_physical(res.opt.best_x.data());
   for (std::size_t k = 0; k < labels.size(); ++k) std::printf("  %-8s = %.6g\n", labels[k].c_str(), phys[k]);
   std::printf("re-simulated: J = %.10g (%s), joint-1 steady-state MAE %.4e rad\n", res.best_run.J,
-              res.best_run.status.c_str(), res.best_run.metrics.empty() ? 0.0 : res.best_run.metrics[0].mae_ss);
+              run_status_to_string(res.best_run.status),
+              res.best_run.metrics.empty() ? 0.0 : res.best_run.metrics[0].mae_ss);
   std::printf("early termination: %.1f %% of control ticks simulated (%ld of %ld evaluations stopped early)\n",
               100.0 * res.tick_fraction, res.truncated, res.evaluations);
   std::printf("wrote %s/best_params.toml, %s/convergence.csv, %s/record.json\n", o.out.c_str(), o.out.c_str(),
               o.out.c_str());
   std::printf("re-run: armtune simulate --config %s --plant %s --params %s/best_params.toml\n", o.x.config.c_str(),
-              l.x.plant.kind.c_str(), o.out.c_str());
+              plant_kind_to_string(l.x.plant.kind), o.out.c_str());
   if (o.plots) std::printf("figure %s\n", plot_convergence(o.out, {{t.optimizer, o.out}}).c_str());
   return 0;
 }
@@ -73,8 +74,7 @@ void register_tune(Registry& r) {
   sub->add_option("--budget", o->budget,
                   "Evaluation budget (default: tuning.budget; given here it replaces the iteration cap)");
   sub->add_option("--threads", o->threads, "Evaluation threads (default: tuning.threads; 0 = every core)");
-  sub->add_option("--plant", o->x.plant, "Plant: analytic | ode (default: the config's)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");
   add_set_option(sub, o->x.sets);

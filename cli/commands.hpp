@@ -43,6 +43,9 @@ struct ExperimentArgs {
 // --params.
 void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller);
 
+// Adds `--plant analytic|ode` (the plant kinds of plants/plant.hpp), stored in `plant`.
+void add_plant_option(CLI::App* sub, std::string& plant);
+
 // Adds the common `--set key=value` option (repeatable) to a sub-command.
 void add_set_option(CLI::App* sub, std::vector<std::string>& sets);
 

@@ -18,7 +18,7 @@ Loaded load_config(const ExperimentArgs& args) {
   if (root.has("tuning")) {
     l.tuning = read_tuning(root.child("tuning"), l.x.nominal.dof());
     if (!l.x.controllers.count(l.tuning->law))
-      root.child("tuning").fail("law", "needs a [controllers." + l.tuning->law + "] table");
+      root.child("tuning").fail("law", std::string("needs a [controllers.") + law_to_string(l.tuning->law) + "] table");
   }
   if (root.has("study")) l.study = read_study(root.child("study"), *l.x.doc, l.x.seed);
   if (root.has("sweep_weights")) l.sweep_weights = read_sweep_weights(root.child("sweep_weights"), *l.x.doc, l.x.seed);

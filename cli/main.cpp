@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "armtune/config/config.hpp"
+#include "armtune/plants/plant.hpp"
 #include "armtune/version.hpp"
 #include "commands.hpp"
 
@@ -12,10 +13,14 @@ void add_set_option(CLI::App* sub, std::vector<std::string>& sets) {
       ->type_name("KEY=VALUE");
 }
 
+void add_plant_option(CLI::App* sub, std::string& plant) {
+  sub->add_option("--plant", plant, "Plant: " + join(plant_kind_names(), " | ") + " (default: the config's plant.kind)")
+      ->check(CLI::IsMember(plant_kind_names()));
+}
+
 void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller) {
   sub->add_option("--config", a.config, "Experiment config (TOML), e.g. configs/default.toml")->required();
-  sub->add_option("--plant", a.plant, "Plant: analytic | ode (default: the config's plant.kind)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  add_plant_option(sub, a.plant);
   if (with_controller) {
     sub->add_option("--controller", a.controller,
                     "Control law: computed-torque | itsmc | st-itsmc | rbf-iitsmc (default: the config's)");

@@ -74,7 +74,7 @@ nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nl
   }
   nlohmann::json s;
   s["config"] = config;
-  s["plant"] = x.plant.kind;
+  s["plant"] = std::string(plant_kind_to_string(x.plant.kind));
   s["max_evaluations"] = t.stop.max_evaluations;
   s["max_iterations"] = t.stop.max_iterations == std::numeric_limits<std::size_t>::max()
                             ? nlohmann::json(nullptr)
@@ -105,8 +105,8 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
   const nlohmann::json old = read_json(path);
   const std::string old_cmd = old.value("command", std::string());
   if (old_cmd != command)
-    throw ConfigError(path + ": " + dir + " holds the output of `armtune " + old_cmd + "`, not of `armtune " +
-                      command + "`; use another --out");
+    throw ConfigError(path + ": " + dir + " holds the output of `armtune " + old_cmd + "`, not of `armtune " + command +
+                      "`; use another --out");
   if (old.value("fingerprint", std::string()) == fp) return;
   std::string diffs;
   int shown = 0;
@@ -126,8 +126,7 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
     ++shown;
   }
   throw ConfigError(path + ": " + dir + " holds a " + command + " with other settings (" + diffs +
-                    "); its runs cannot be mixed with these. Use another --out, or remove " + dir +
-                    " to start over");
+                    "); its runs cannot be mixed with these. Use another --out, or remove " + dir + " to start over");
 }
 
 bool run_finished(const std::string& dir) { return fs::exists(dir + "/record.json"); }
@@ -165,8 +164,8 @@ void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double left = el / static_cast<double>(k + 1) * static_cast<double>(pending.size() - k - 1);
     std::fprintf(stderr, "%s: %s: best J %.6g in %.1f s; %zu/%zu runs done, %.0f s elapsed, ~%.0f s left\n",
-                 what.c_str(), j.label.c_str(), r.opt.best_value, r.opt.wall_seconds, finished + k + 1, jobs.size(),
-                 el, left);
+                 what.c_str(), j.label.c_str(), r.opt.best_value, r.opt.wall_seconds, finished + k + 1, jobs.size(), el,
+                 left);
   }
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <thread>
 
+#include "armtune/toolkit/readers/params_file.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "armtune/toolkit/tuning_cost.hpp"
 #include "progress.hpp"
@@ -12,15 +13,6 @@
 namespace armtune::cli {
 
 namespace {
-std::string fmt17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  std::string s(buf);
-  // TOML floats need a '.' or an exponent
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
-
 nlohmann::json settings_json(const TuningConfig& t) {
   nlohmann::json j;
   j["optimizer"] = t.optimizer;
@@ -31,23 +23,43 @@ nlohmann::json settings_json(const TuningConfig& t) {
                {"stall_iterations", t.stop.stall_iterations},
                {"max_wall_seconds", t.stop.max_wall_seconds}};
   const AspsoSettings& a = t.settings.aspso;
-  j["aspso"] = {{"swarm_size", a.swarm_size}, {"theta_hi", a.theta_hi},   {"theta_lo", a.theta_lo},
-                {"c_max", a.c_max},           {"w_min", a.w_min},         {"w_max", a.w_max},
-                {"c1_min", a.c1_min},         {"c1_max", a.c1_max},       {"c2_min", a.c2_min},
-                {"c2_max", a.c2_max},         {"mutate_fraction", a.mutate_fraction},
-                {"de_F", a.de_F},             {"velocity_clamp", a.velocity_clamp},
-                {"bound_handling", a.bound_handling}, {"early_termination", a.early_termination}};
+  j["aspso"] = {{"swarm_size", a.swarm_size},
+                {"theta_hi", a.theta_hi},
+                {"theta_lo", a.theta_lo},
+                {"c_max", a.c_max},
+                {"w_min", a.w_min},
+                {"w_max", a.w_max},
+                {"c1_min", a.c1_min},
+                {"c1_max", a.c1_max},
+                {"c2_min", a.c2_min},
+                {"c2_max", a.c2_max},
+                {"mutate_fraction", a.mutate_fraction},
+                {"de_F", a.de_F},
+                {"velocity_clamp", a.velocity_clamp},
+                {"bound_handling", a.bound_handling},
+                {"early_termination", a.early_termination}};
   const PsoSettings& p = t.settings.pso;
-  j["pso"] = {{"swarm_size", p.swarm_size}, {"w_start", p.w_start}, {"w_end", p.w_end}, {"c1", p.c1},
-              {"c2", p.c2}, {"velocity_clamp", p.velocity_clamp}, {"bound_handling", p.bound_handling},
+  j["pso"] = {{"swarm_size", p.swarm_size},
+              {"w_start", p.w_start},
+              {"w_end", p.w_end},
+              {"c1", p.c1},
+              {"c2", p.c2},
+              {"velocity_clamp", p.velocity_clamp},
+              {"bound_handling", p.bound_handling},
               {"early_termination", p.early_termination}};
   const NloptSettings& n = t.settings.nlopt;
-  j["nlopt"] = {{"record_every", n.record_every}, {"population", n.population}, {"local_maxeval", n.local_maxeval},
+  j["nlopt"] = {{"record_every", n.record_every},
+                {"population", n.population},
+                {"local_maxeval", n.local_maxeval},
                 {"local_xtol_rel", n.local_xtol_rel}};
   nlohmann::json space = nlohmann::json::array();
   for (const ParameterDef& d : t.space.definitions())
-    space.push_back({{"name", d.label()}, {"tuned", d.tuned}, {"lower", d.lower}, {"upper", d.upper},
-                     {"scale", d.log_scale ? "log" : "linear"}, {"value", d.value}});
+    space.push_back({{"name", d.label()},
+                     {"tuned", d.tuned},
+                     {"lower", d.lower},
+                     {"upper", d.upper},
+                     {"scale", d.log_scale ? "log" : "linear"},
+                     {"value", d.value}});
   j["parameter_space"] = space;
   return j;
 }
@@ -70,9 +82,10 @@ TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, 
     cb = [&](const IterationRecord& r) {
       const double f = static_cast<double>(r.evaluations) / static_cast<double>(t.stop.max_evaluations);
       const double el = p.elapsed();
-      std::fprintf(stderr, "%s: iter %zu, %zu/%zu evaluations, best J %.6g, mean %.4g, state %s, %.0f s elapsed, ~%.0f s left\n",
-                   label.c_str(), r.iteration, r.evaluations, t.stop.max_evaluations, r.best, r.mean, r.state.c_str(),
-                   el, f > 0 ? el * (1 - f) / f : 0.0);
+      std::fprintf(
+          stderr, "%s: iter %zu, %zu/%zu evaluations, best J %.6g, mean %.4g, state %s, %.0f s elapsed, ~%.0f s left\n",
+          label.c_str(), r.iteration, r.evaluations, t.stop.max_evaluations, r.best, r.mean, r.state.c_str(), el,
+          f > 0 ? el * (1 - f) / f : 0.0);
     };
   }
   res.opt = opt->minimize(cost, t.stop, seed, cb);
@@ -87,26 +100,15 @@ TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, 
 
 std::string best_params_toml(const Experiment& x, const TuningConfig& t, const TuneResult& r, std::uint64_t seed) {
   std::ostringstream os;
-  const ControllerSpec base = x.controllers.at(t.law);
-  ControllerSpec spec = base;
+  ControllerSpec spec = x.controllers.at(t.law);
   t.space.apply(r.opt.best_x.data(), spec);
   os << "# Parameters found by `armtune tune` (" << t.optimizer << ", seed " << seed << ").\n"
-     << "# Load with: armtune simulate --config " << x.config_path << " --plant " << x.plant.kind
+     << "# Load with: armtune simulate --config " << x.config_path << " --plant " << plant_kind_to_string(x.plant.kind)
      << " --params <this file>\n";
-  os << "law = \"" << t.law << "\"\n";
-  for (const std::string& name : tunable_parameters(t.law)) {
-    os << name << " = ";
-    if (is_per_joint(t.law, name)) {
-      os << "[";
-      for (int i = 0; i < x.nominal.dof(); ++i) os << (i ? ", " : "") << fmt17(get_parameter(spec, name, i));
-      os << "]\n";
-    } else {
-      os << fmt17(get_parameter(spec, name, -1)) << "\n";
-    }
-  }
-  os << "\n[meta]\noptimizer = \"" << t.optimizer << "\"\nseed = " << seed << "\nbest_J = " << fmt17(r.opt.best_value)
-     << "\nevaluations = " << r.opt.evaluations << "\nconfig = \"" << x.config_path << "\"\nplant = \"" << x.plant.kind
-     << "\"\n";
+  os << params_toml(spec, x.nominal.dof());
+  os << "\n[meta]\noptimizer = \"" << t.optimizer << "\"\nseed = " << seed
+     << "\nbest_J = " << toml_float(r.opt.best_value) << "\nevaluations = " << r.opt.evaluations << "\nconfig = \""
+     << x.config_path << "\"\nplant = \"" << plant_kind_to_string(x.plant.kind) << "\"\n";
   return os.str();
 }
 
@@ -151,8 +153,9 @@ std::string plot_convergence(const std::string& out_dir, const std::vector<Schem
      << "set title 'Convergence (best cost so far)'\nset key top right\nplot ";
   const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"};
   for (std::size_t k = 0; k < runs.size(); ++k)
-    os << (k ? ", " : "") << "'" << runs[k].dir << "/convergence.csv' every ::1 using 1:3 with linespoints lw 2 pt 7 ps 0.6 lc rgb '"
-       << colours[k % 7] << "' title '" << runs[k].label << "'";
+    os << (k ? ", " : "") << "'" << runs[k].dir
+       << "/convergence.csv' every ::1 using 1:3 with linespoints lw 2 pt 7 ps 0.6 lc rgb '" << colours[k % 7]
+       << "' title '" << runs[k].label << "'";
   os << "\n";
   const std::string base = out_dir + "/convergence";
   run_gnuplot(base + ".gp", os.str(), base + ".png");

@@ -88,7 +88,7 @@ TEST(AnalysisBoundarySweep, SweepIsIdenticalAtAnyThreadCountAndReachesTheLaw) {
       const auto& a = one.points[k];
       const auto& b = two.points[k];
       EXPECT_EQ(a.index, k);
-      EXPECT_EQ(a.status, "ok") << param << " " << a.reason;
+      EXPECT_EQ(a.status, RunStatus::ok) << param << " " << a.reason;
       EXPECT_EQ(a.status, b.status);
       EXPECT_EQ(a.J, b.J);
       ASSERT_EQ(a.metrics.size(), static_cast<std::size_t>(n));
@@ -108,7 +108,7 @@ TEST(AnalysisBoundarySweep, SweepIsIdenticalAtAnyThreadCountAndReachesTheLaw) {
 BoundarySweep synthetic(const std::vector<double>& x, double a, double b, double c) {
   BoundarySweep s;
   s.param = "delta";
-  s.law = "rbf-iitsmc";
+  s.law = Law::rbf_iitsmc;
   s.chosen = {1.0, 1.0};
   for (std::size_t k = 0; k < x.size(); ++k) {
     BoundarySweepPoint p;
@@ -130,7 +130,7 @@ TEST(AnalysisBoundarySweep, FitsEveryCurveAndReportsFailures) {
   std::vector<double> x;
   for (int k = 0; k < 9; ++k) x.push_back(0.1 * std::pow(100.0, k / 8.0));
   BoundarySweep s = synthetic(x, 1e-4, 2e-3, 0.45);
-  s.points[3].status = "diverged";  // left out of every fit
+  s.points[3].status = RunStatus::diverged;  // left out of every fit
   s.points[3].metrics[0].mae_ss = 1e3;
   SweepFitSettings fs;
   const auto fits = fit_boundary_sweep(s, fs);
@@ -156,7 +156,7 @@ TEST(AnalysisBoundarySweep, FitsEveryCurveAndReportsFailures) {
   // Flat data: whatever fit_curve makes of it, the sweep fit does not throw and says so.
   EXPECT_TRUE(!fits[2].ok || !std::isfinite(fits[2].fit.r_squared));
   // Too few successful points: reported, not thrown.
-  for (std::size_t k = 2; k < s.points.size(); ++k) s.points[k].status = "diverged";
+  for (std::size_t k = 2; k < s.points.size(); ++k) s.points[k].status = RunStatus::diverged;
   const auto few = fit_boundary_sweep(s, fs);
   for (const auto& c : few) {
     EXPECT_FALSE(c.ok);

@@ -101,7 +101,7 @@ TEST(TuningCost, TruncatedValueExceedsBoundAndFullValueIsExact) {
 }
 
 TEST(ParameterSpace, MapsLogAndLinearScalesBothWays) {
-  ParameterSpace sp("rbf-iitsmc", 6,
+  ParameterSpace sp(Law::rbf_iitsmc, 6,
                     {{"kp", -1, 2.0, 200.0, true, true, 0.0},
                      {"mu", -1, 0.1, 0.9, false, true, 0.0},
                      {"eta", 5, 10.0, 1000.0, true, true, 0.0},
@@ -115,24 +115,24 @@ TEST(ParameterSpace, MapsLogAndLinearScalesBothWays) {
   const std::vector<double> back = sp.to_normalised(p);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(back[k], x[k], 1e-12);
   EXPECT_EQ(sp.labels(), (std::vector<std::string>{"kp", "mu", "eta6"}));
-  ControllerSpec spec;
-  spec.law = "rbf-iitsmc";
-  spec.kp = spec.eta = Eigen::VectorXd::Ones(6);
+  ControllerSpec spec = empty_spec(Law::rbf_iitsmc);
+  RbfIitsmcParams& rb = std::get<RbfIitsmcParams>(spec.params);
+  rb.kp = rb.eta = Eigen::VectorXd::Ones(6);
   sp.apply(x, spec);
-  EXPECT_NEAR(spec.kp[3], 20.0, 1e-12);
-  EXPECT_DOUBLE_EQ(spec.eta[5], 1000.0);
-  EXPECT_DOUBLE_EQ(spec.eta[4], 1.0);
-  EXPECT_DOUBLE_EQ(spec.delta, 0.02);
-  EXPECT_NEAR(spec.mu, 0.3, 1e-15);
+  EXPECT_NEAR(rb.kp[3], 20.0, 1e-12);
+  EXPECT_DOUBLE_EQ(rb.eta[5], 1000.0);
+  EXPECT_DOUBLE_EQ(rb.eta[4], 1.0);
+  EXPECT_DOUBLE_EQ(rb.delta, 0.02);
+  EXPECT_NEAR(rb.mu, 0.3, 1e-15);
 }
 
 TEST(ParameterSpace, RejectsBadEntries) {
   using D = ParameterDef;
-  EXPECT_THROW(ParameterSpace("rbf-iitsmc", 6, {D{"mu", -1, 0.1, 1.5, false, true, 0}}), std::invalid_argument);
-  EXPECT_THROW(ParameterSpace("rbf-iitsmc", 6, {D{"kp", -1, 0.0, 10, true, true, 0}}), std::invalid_argument);
-  EXPECT_THROW(ParameterSpace("rbf-iitsmc", 6, {D{"K1", -1, 1, 10, false, true, 0}}), std::invalid_argument);
-  EXPECT_THROW(ParameterSpace("rbf-iitsmc", 6, {D{"mu", 2, 0.1, 0.5, false, true, 0}}), std::invalid_argument);
-  EXPECT_THROW(ParameterSpace("rbf-iitsmc", 6, {D{"kp", -1, 5, 5, false, true, 0}}), std::invalid_argument);
+  EXPECT_THROW(ParameterSpace(Law::rbf_iitsmc, 6, {D{"mu", -1, 0.1, 1.5, false, true, 0}}), std::invalid_argument);
+  EXPECT_THROW(ParameterSpace(Law::rbf_iitsmc, 6, {D{"kp", -1, 0.0, 10, true, true, 0}}), std::invalid_argument);
+  EXPECT_THROW(ParameterSpace(Law::rbf_iitsmc, 6, {D{"K1", -1, 1, 10, false, true, 0}}), std::invalid_argument);
+  EXPECT_THROW(ParameterSpace(Law::rbf_iitsmc, 6, {D{"mu", 2, 0.1, 0.5, false, true, 0}}), std::invalid_argument);
+  EXPECT_THROW(ParameterSpace(Law::rbf_iitsmc, 6, {D{"kp", -1, 5, 5, false, true, 0}}), std::invalid_argument);
 }
 
 TEST(TuningConfig, BadValuesNameFileAndKey) {

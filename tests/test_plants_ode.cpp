@@ -397,14 +397,15 @@ TEST(OdePlant, RejectsUnsupportedModelsAndBadArguments) {
   EXPECT_EQ(plant.time(), 0.0);  // nothing happened
 }
 
-TEST(MakePlant, BuildsBothKindsAndRejectsUnknownKinds) {
+TEST(MakePlant, BuildsBothKindsAndKnowsOnlyTheirNames) {
   const ArmModel model = test::ur3_nominal();
   const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(6, 0.3), dq0 = Eigen::VectorXd::Zero(6);
   PlantSettings settings;
   settings.step = 1e-4;
   std::vector<Eigen::VectorXd> finals;
   for (const char* kind : {"analytic", "ode"}) {
-    settings.kind = kind;
+    ASSERT_TRUE(string_to_plant_kind(kind, &settings.kind));
+    EXPECT_STREQ(plant_kind_to_string(settings.kind), kind);
     settings.integrator = Integrator::rk4;
     std::unique_ptr<Plant> plant = make_plant(model, PlantLoads{}, settings);
     ASSERT_TRUE(plant);
@@ -418,15 +419,10 @@ TEST(MakePlant, BuildsBothKindsAndRejectsUnknownKinds) {
   EXPECT_LT((finals[0] - finals[1]).cwiseAbs().maxCoeff(), 1e-3);  // the same arm fell the same way
   EXPECT_GT((finals[0] - q0).cwiseAbs().maxCoeff(), 1e-2);
 
-  settings.kind = "mujoco";
-  try {
-    make_plant(model, PlantLoads{}, settings);
-    FAIL() << "unknown kind accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("mujoco"));
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("\"analytic\""));
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("\"ode\""));
-  }
+  PlantKind unknown = PlantKind::ode;
+  EXPECT_FALSE(string_to_plant_kind("mujoco", &unknown));  // unknown names are refused ...
+  EXPECT_EQ(unknown, PlantKind::ode);                       // ... and leave the value alone
+  EXPECT_EQ(plant_kind_names(), (std::vector<std::string>{"analytic", "ode"}));
 }
 
 }  // namespace

@@ -63,7 +63,7 @@ void expect_all_finite(const nlohmann::json& j, const std::string& where) {
 
 void expect_diverged_properly(const RunResult& r, const Experiment& x, const std::string& what) {
   SCOPED_TRACE(what);
-  EXPECT_EQ(r.status, "diverged");
+  EXPECT_EQ(r.status, RunStatus::diverged);
   EXPECT_TRUE(r.diverged());
   EXPECT_FALSE(r.reason.empty());
   const double T = x.scenario.horizon;
@@ -130,13 +130,13 @@ TEST(ClosedLoopBound, LooseBoundIsBitIdenticalAndTightBoundTruncates) {
   RunOptions ro;
   ro.record = true;
   const RunResult full = loop.run(x.selected(), ro);
-  ASSERT_EQ(full.status, "ok") << full.reason;
+  ASSERT_EQ(full.status, RunStatus::ok) << full.reason;
   ASSERT_GT(full.J, 0.0);
 
   RunOptions loose = ro;
   loose.bound = 1.5 * full.J + 1.0;
   const RunResult same = loop.run(x.selected(), loose);
-  EXPECT_EQ(same.status, "ok");
+  EXPECT_EQ(same.status, RunStatus::ok);
   EXPECT_EQ(same.ticks, full.ticks);
   EXPECT_EQ(same.J, full.J);
   EXPECT_EQ(same.cost.J_ss, full.cost.J_ss);
@@ -157,9 +157,9 @@ TEST(ClosedLoopBound, LooseBoundIsBitIdenticalAndTightBoundTruncates) {
     RunOptions tight;
     tight.bound = fraction * full.J;
     const RunResult t = loop.run(x.selected(), tight);
-    std::printf("[bound %.2f J] status %s at t = %.4f s, J_lower = %.6g (full J = %.6g)\n", fraction, t.status.c_str(),
+    std::printf("[bound %.2f J] status %s at t = %.4f s, J_lower = %.6g (full J = %.6g)\n", fraction, run_status_to_string(t.status),
                 t.t_stop, t.J, full.J);
-    EXPECT_EQ(t.status, "truncated");
+    EXPECT_EQ(t.status, RunStatus::truncated);
     EXPECT_TRUE(t.truncated());
     EXPECT_GT(t.J, tight.bound);
     EXPECT_LE(t.J, full.J);
@@ -192,7 +192,7 @@ TEST(ClosedLoopCost, StreamingCostEqualsTheCostOfTheRecordedMetrics) {
     RunOptions ro;
     ro.record = true;
     const RunResult r = loop.run(x.selected(), ro);
-    ASSERT_EQ(r.status, "ok") << r.reason;
+    ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
     ASSERT_EQ(r.metrics.size(), 6u);
     const CostBreakdown post = cost_from_metrics(r.metrics, x.cost.weights, x.metrics, r.t_stop);
     std::printf("[%s] streaming J = %.12g, from metrics J = %.12g (J_ss %.4g J_tv %.4g J_os %.4g J_ts %.4g)\n",
@@ -229,7 +229,7 @@ TEST(ClosedLoopNoise, SameSeedSameRunDifferentSeedDifferentRun) {
   const RunResult ra2 = la.run(a.selected(), ro);  // the same loop object again
   const RunResult rb = lb.run(b.selected(), ro);
   const RunResult rc = lc.run(c.selected(), ro);
-  ASSERT_EQ(ra.status, "ok") << ra.reason;
+  ASSERT_EQ(ra.status, RunStatus::ok) << ra.reason;
   EXPECT_TRUE(ra.trace.tau_full == rb.trace.tau_full);
   EXPECT_TRUE(ra.trace.e_full == rb.trace.e_full);
   EXPECT_TRUE(ra.trace.tau_full == ra2.trace.tau_full);
@@ -265,7 +265,7 @@ TEST(ClosedLoopDelay, AppliedTorqueIsTheCommandedOneKTicksLater) {
     ro.record = true;
     ro.decimation = 1;
     const RunResult r = loop.run(x.selected(), ro);
-    ASSERT_EQ(r.status, "ok") << r.reason;
+    ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
     const double Tc = x.scenario.control_period;
     const Eigen::Index ticks = r.trace.rows;
     ASSERT_EQ(ticks, 1000);
@@ -339,11 +339,11 @@ TEST(ClosedLoopSaturation, ClipsAtTheEffortLimits) {
     EXPECT_LE(rs.metrics[static_cast<std::size_t>(i)].max_abs_tau, limit[i]);
     sat_time = std::max(sat_time, rs.metrics[static_cast<std::size_t>(i)].saturated_time);
   }
-  std::printf("[saturation] status %s, max saturated_time = %.4f s, %ld samples at the limit\n", rs.status.c_str(),
+  std::printf("[saturation] status %s, max saturated_time = %.4f s, %ld samples at the limit\n", run_status_to_string(rs.status),
               sat_time, at_limit);
   EXPECT_GT(sat_time, 0.0);
   EXPECT_GT(at_limit, 0);
-  EXPECT_EQ(rs.status, "ok") << rs.reason;
+  EXPECT_EQ(rs.status, RunStatus::ok) << rs.reason;
 }
 
 // ============================================================================ two plants
@@ -357,15 +357,15 @@ TEST(ClosedLoopPlants, AnalyticAndOdeAgreeOnTheDefaultScenario) {
   lo.plant = "ode";
   const Experiment xa = load_experiment(config_path("default.toml"), la);
   const Experiment xo = load_experiment(config_path("default.toml"), lo);
-  ASSERT_EQ(xa.plant.kind, "analytic");
-  ASSERT_EQ(xo.plant.kind, "ode");
+  ASSERT_EQ(xa.plant.kind, PlantKind::analytic);
+  ASSERT_EQ(xo.plant.kind, PlantKind::ode);
   RunOptions ro;
   ro.record = true;
   ClosedLoop a = xa.make_loop(), o = xo.make_loop();
   const RunResult ra = a.run(xa.selected(), ro);
   const RunResult rode = o.run(xo.selected(), ro);
-  ASSERT_EQ(ra.status, "ok") << ra.reason;
-  ASSERT_EQ(rode.status, "ok") << rode.reason;
+  ASSERT_EQ(ra.status, RunStatus::ok) << ra.reason;
+  ASSERT_EQ(rode.status, RunStatus::ok) << rode.reason;
   ASSERT_EQ(ra.trace.e_full.rows(), rode.trace.e_full.rows());
   const double diff = (ra.trace.e_full - rode.trace.e_full).cwiseAbs().maxCoeff();
   const double emax = ra.trace.e_full.cwiseAbs().maxCoeff();

@@ -51,9 +51,19 @@ VectorXd vec(std::initializer_list<double> v) {
 }
 VectorXd constant(double x) { return VectorXd::Constant(kN, x); }
 
-// The paper.toml parameter values of every law (SPEC §4 prototype), built in code.
-ControllerSpec paper_spec(const std::string& law) {
-  ControllerSpec s;
+// The paper.toml parameter values of every law (method.md §3.6, the prototype values), as the
+// test's own flat copy: every law's fields side by side, turned into the library's
+// per-law spec by spec_of().
+struct TestSpec {
+  std::string law;
+  VectorXd ct_kp, ct_kd, kp, ki, K1, K2, K, eta, Phi, k1, k2;
+  double mu = 0.0, alpha = 0.0, delta = 0.0;
+  RbfSettings rbf;
+  FractionalSettings fractional;
+};
+
+TestSpec paper_spec(const std::string& law) {
+  TestSpec s;
   s.law = law;
   s.ct_kp = constant(400.0);
   s.ct_kd = constant(40.0);
@@ -79,6 +89,31 @@ ControllerSpec paper_spec(const std::string& law) {
   s.fractional.mu = 0.5;
   s.fractional.horizon = 1.0;
   return s;
+}
+
+// The library spec of the test values: the law's own fields, field by field.
+ControllerSpec spec_of(const TestSpec& t) {
+  Law law = Law::rbf_iitsmc;
+  if (!string_to_law(t.law, &law)) throw std::invalid_argument("test: unknown law " + t.law);
+  ControllerSpec spec = empty_spec(law);
+  if (auto* p = std::get_if<ComputedTorqueParams>(&spec.params)) *p = {t.ct_kp, t.ct_kd};
+  if (auto* p = std::get_if<ItsmcParams>(&spec.params)) *p = {t.K1, t.K2, t.alpha, t.K, t.eta, t.Phi};
+  if (auto* p = std::get_if<StItsmcParams>(&spec.params)) *p = {t.K1, t.K2, t.alpha, t.k1, t.k2};
+  if (auto* p = std::get_if<RbfIitsmcParams>(&spec.params)) {
+    p->kp = t.kp;
+    p->ki = t.ki;
+    p->mu = t.mu;
+    p->alpha = t.alpha;
+    p->delta = t.delta;
+    p->K = t.K;
+    p->eta = t.eta;
+    p->Phi = t.Phi;
+    p->gamma = t.rbf.gamma;
+    p->sigma = t.rbf.sigma;
+    p->fractional = t.fractional;  // the approximation part; mu is the law's
+    p->rbf = t.rbf;                // the layout part
+  }
+  return spec;
 }
 
 // A deterministic, non-trivial tick input: per-joint errors spanning both sides of δ = 0.01
@@ -180,11 +215,11 @@ struct RefRbf {
 
 TEST(ControllerLaw, ComputedTorqueMatchesSpec) {
   const ArmModel nominal = test::ur3_nominal();
-  ControllerSpec spec = paper_spec("computed-torque");
+  TestSpec spec = paper_spec("computed-torque");
   spec.ct_kp = vec({400, 300, 200, 100, 50, 25});
   spec.ct_kd = vec({40, 35, 30, 20, 10, 5});
   const double T = 1e-3;
-  auto c = make_controller(spec, nominal, T);
+  auto c = make_controller(spec_of(spec), nominal, T);
   c->reset();
   EXPECT_EQ(c->surface(), nullptr);
   EXPECT_EQ(c->name(), "computed-torque");
@@ -205,12 +240,12 @@ TEST(ControllerLaw, ComputedTorqueMatchesSpec) {
 // s = ė + K1 e + K2 z, z = ∫ψ(e) integrated by the held sample: z_{k+1} = z_k + T ψ(e_k), z_0 = 0.
 TEST(ControllerLaw, ItsmcTorqueAndIntegralStateMatchSpec) {
   const ArmModel nominal = test::ur3_nominal();
-  ControllerSpec spec = paper_spec("itsmc");
+  TestSpec spec = paper_spec("itsmc");
   spec.K1 = vec({20, 15, 10, 25, 30, 20});
   spec.K2 = vec({50, 80, 40, 60, 100, 70});
   spec.K = vec({10, 5, 8, 12, 6, 9});
   const double T = 1e-3;
-  auto c = make_controller(spec, nominal, T);
+  auto c = make_controller(spec_of(spec), nominal, T);
   c->reset();
   EXPECT_EQ(c->name(), "itsmc");
   VectorXd tau(kN), z = VectorXd::Zero(kN);
@@ -245,9 +280,9 @@ TEST(ControllerLaw, ItsmcTorqueAndIntegralStateMatchSpec) {
 TEST(ControllerLaw, ResetZeroesTheLawsStates) {
   const ArmModel nominal = test::ur3_nominal();
   for (const std::string law : {"itsmc", "st-itsmc", "rbf-iitsmc"}) {
-    ControllerSpec spec = paper_spec(law);
+    TestSpec spec = paper_spec(law);
     spec.rbf.gamma = constant(1e4);
-    auto c = make_controller(spec, nominal, 1e-3);
+    auto c = make_controller(spec_of(spec), nominal, 1e-3);
     c->reset();
     VectorXd first(kN), tau(kN);
     const TickInput in0 = input_at(0, 1e-3);
@@ -269,9 +304,9 @@ TEST(ControllerLaw, ResetZeroesTheLawsStates) {
 // τ_sw = −M0 [k1 |s|^½ sign(s) − v], v̇ = −k2 sign(s): v_{k+1} = v_k − T k2 sign(s_k), v_0 = 0.
 TEST(ControllerLaw, SuperTwistingTorqueAndVMatchSpec) {
   const ArmModel nominal = test::ur3_nominal();
-  ControllerSpec spec = paper_spec("st-itsmc");
+  TestSpec spec = paper_spec("st-itsmc");
   const double T = 1e-3;
-  auto c = make_controller(spec, nominal, T);
+  auto c = make_controller(spec_of(spec), nominal, T);
   c->reset();
   EXPECT_EQ(c->name(), "st-itsmc");
   VectorXd tau(kN), z = VectorXd::Zero(kN), v = VectorXd::Zero(kN);
@@ -322,7 +357,7 @@ struct RefGl {
 
 // The expected RBF-IITSMC torque at one tick from the fractional value y, its derivative yd and
 // τ_nn (SPEC §3–4); writes the surface.
-VectorXd rbf_iitsmc_torque(const ArmModel& nominal, const ControllerSpec& spec, const TickInput& in,
+VectorXd rbf_iitsmc_torque(const ArmModel& nominal, const TestSpec& spec, const TickInput& in,
                            const VectorXd& y, const VectorXd& yd, const VectorXd& tau_nn, VectorXd& s) {
   const NominalTerms nt = nominal_terms(nominal, in.q, in.dq);
   const VectorXd e = in.q - in.qd, ed = in.dq - in.dqd;
@@ -337,7 +372,7 @@ VectorXd rbf_iitsmc_torque(const ArmModel& nominal, const ControllerSpec& spec, 
   return spec_torque(nt, dq_r, ddq_r, reach) - tau_nn;
 }
 
-VectorXd phi_of(const VectorXd& e, const ControllerSpec& spec) {
+VectorXd phi_of(const VectorXd& e, const TestSpec& spec) {
   VectorXd u(kN);
   for (int i = 0; i < kN; ++i) u[i] = phi_ref(e[i], spec.alpha, spec.delta);
   return u;
@@ -346,14 +381,14 @@ VectorXd phi_of(const VectorXd& e, const ControllerSpec& spec) {
 // Zero RBF weights (γ = 0) and Grünwald–Letnikov memory tracked here, over several ticks.
 TEST(ControllerLaw, RbfIitsmcWithGrunwaldLetnikovAndZeroWeightsMatchesSpec) {
   const ArmModel nominal = test::ur3_nominal();
-  ControllerSpec spec = paper_spec("rbf-iitsmc");
+  TestSpec spec = paper_spec("rbf-iitsmc");
   spec.fractional.method = "grunwald_letnikov";
   spec.fractional.memory = 0;
   spec.kp = vec({20, 10, 30, 15, 25, 20});
   spec.ki = vec({50, 80, 20, 40, 60, 100});
   spec.rbf.gamma = constant(0.0);
   const double T = 1e-3;
-  auto c = make_controller(spec, nominal, T);
+  auto c = make_controller(spec_of(spec), nominal, T);
   c->reset();
   EXPECT_EQ(c->name(), "rbf-iitsmc");
   RefGl gl{spec.mu, T, {}};
@@ -374,10 +409,10 @@ TEST(ControllerLaw, RbfIitsmcWithGrunwaldLetnikovAndZeroWeightsMatchesSpec) {
 // ẏ_0 = K (u̇_0 + u_0 Σ_k (ω'_k − ω_k)) with the SPEC §3 Oustaloup zeros ω'_k and poles ω_k.
 TEST(ControllerLaw, RbfIitsmcFirstTickWithOustaloupInClosedForm) {
   const ArmModel nominal = test::ur3_nominal();
-  ControllerSpec spec = paper_spec("rbf-iitsmc");
+  TestSpec spec = paper_spec("rbf-iitsmc");
   spec.fractional.method = "oustaloup";
   const double T = 1e-4;
-  auto c = make_controller(spec, nominal, T);
+  auto c = make_controller(spec_of(spec), nominal, T);
   c->reset();
   const TickInput in = input_at(0, T);
   VectorXd tau(kN);
@@ -407,20 +442,20 @@ TEST(ControllerLaw, RbfIitsmcFirstTickWithOustaloupInClosedForm) {
 TEST(ControllerLaw, RbfIitsmcWithAdaptingNetworkMatchesSpec) {
   const ArmModel nominal = test::ur3_nominal();
   for (const std::string method : {"oustaloup", "refined_oustaloup"}) {
-    ControllerSpec spec = paper_spec("rbf-iitsmc");
+    TestSpec spec = paper_spec("rbf-iitsmc");
     spec.fractional.method = method;
     // γσT from 0.2 to 2: the exact integration over the period matters.
     spec.rbf.gamma = vec({2e4, 1e4, 5e4, 1e5, 3e4, 2e5});
     spec.rbf.sigma = 0.01;
     const double T = 1e-3;
-    auto c = make_controller(spec, nominal, T);
+    auto c = make_controller(spec_of(spec), nominal, T);
     c->reset();
     auto filter = make_fractional_integral(spec.fractional, kN, T);
     RefRbf net(spec.rbf, kN);
     // Without the network, for the size of τ_nn.
-    ControllerSpec plain = spec;
+    TestSpec plain = spec;
     plain.rbf.gamma = constant(0.0);
-    auto c0 = make_controller(plain, nominal, T);
+    auto c0 = make_controller(spec_of(plain), nominal, T);
     c0->reset();
     VectorXd tau(kN), tau0(kN), s;
     double max_nn = 0.0;
@@ -450,7 +485,7 @@ TEST(ControllerLaw, RbfIitsmcWithAdaptingNetworkMatchesSpec) {
 // fractional settings were left as built (their mu starts as NaN).
 TEST(ControllerLaw, RbfIitsmcUsesTheSpecsMu) {
   const ArmModel nominal = test::ur3_nominal();
-  ControllerSpec spec = paper_spec("rbf-iitsmc");
+  TestSpec spec = paper_spec("rbf-iitsmc");
   spec.fractional = FractionalSettings();  // mu = NaN
   spec.fractional.method = "grunwald_letnikov";
   spec.fractional.horizon = 1.0;
@@ -458,7 +493,7 @@ TEST(ControllerLaw, RbfIitsmcUsesTheSpecsMu) {
   spec.rbf.gamma = constant(0.0);
   const double T = 1e-3;
   std::unique_ptr<Controller> c;
-  ASSERT_NO_THROW(c = make_controller(spec, nominal, T));
+  ASSERT_NO_THROW(c = make_controller(spec_of(spec), nominal, T));
   c->reset();
   RefGl gl{0.3, T, {}};
   VectorXd tau(kN), y, yd, s;
@@ -483,7 +518,7 @@ struct IdealRun {
   VectorXd e_max_mid;                   // max |e_i| over the second before the last
 };
 
-IdealRun ideal_run(const ControllerSpec& spec, const VectorXd& layer, double horizon) {
+IdealRun ideal_run(const TestSpec& spec, const VectorXd& layer, double horizon) {
   const ArmModel arm = test::ur3_nominal();
   Scenario sc;
   sc.horizon = horizon;
@@ -496,7 +531,7 @@ IdealRun ideal_run(const ControllerSpec& spec, const VectorXd& layer, double hor
   sc.max_abs_error = 1.0;
   sc.max_rate_factor = 10.0;
   PlantSettings ps;
-  ps.kind = "analytic";
+  ps.kind = PlantKind::analytic;
   ps.integrator = Integrator::rk4;
   ps.step = 1e-4;
   MetricsSettings ms;
@@ -512,7 +547,7 @@ IdealRun ideal_run(const ControllerSpec& spec, const VectorXd& layer, double hor
   RunOptions ro;
   ro.record = true;
   IdealRun out;
-  out.r = loop.run(spec, ro);
+  out.r = loop.run(spec_of(spec), ro);
   const Trace& tr = out.r.trace;
   const Eigen::Index rows = tr.rows;
   Eigen::Index last_out = -1;
@@ -548,10 +583,10 @@ void print_ideal(const char* law, const IdealRun& x) {
 }
 
 TEST(ControllerClosedLoop, ItsmcWithoutUncertaintyReachesTheLayerAndTracks) {
-  const ControllerSpec spec = paper_spec("itsmc");
+  const TestSpec spec = paper_spec("itsmc");
   const IdealRun x = ideal_run(spec, spec.Phi, 3.0);
   print_ideal("itsmc", x);
-  ASSERT_EQ(x.r.status, "ok") << x.r.reason;
+  ASSERT_EQ(x.r.status, RunStatus::ok) << x.r.reason;
   EXPECT_GT(x.t_enter, 0.0);  // s(0) = K1 e(0) = 1 starts outside the layer
   EXPECT_LT(x.t_enter, 0.1);  // measured 0.027 s
   EXPECT_LT(x.s_max_last.maxCoeff(), 1e-4);  // measured 7e-6
@@ -560,12 +595,12 @@ TEST(ControllerClosedLoop, ItsmcWithoutUncertaintyReachesTheLayerAndTracks) {
 }
 
 TEST(ControllerClosedLoop, RbfIitsmcWithoutUncertaintyReachesTheLayerAndTracks) {
-  ControllerSpec spec = paper_spec("rbf-iitsmc");
+  TestSpec spec = paper_spec("rbf-iitsmc");
   spec.fractional.method = "refined_oustaloup";
   spec.fractional.horizon = 3.0;
   const IdealRun x = ideal_run(spec, spec.Phi, 3.0);
   print_ideal("rbf-iitsmc", x);
-  ASSERT_EQ(x.r.status, "ok") << x.r.reason;
+  ASSERT_EQ(x.r.status, RunStatus::ok) << x.r.reason;
   EXPECT_GT(x.t_enter, 0.0);
   EXPECT_LT(x.t_enter, 0.1);  // measured 0.029 s
   // Inside the layer s does not reach 0: the weights learnt while reaching leak away slowly
@@ -578,11 +613,11 @@ TEST(ControllerClosedLoop, RbfIitsmcWithoutUncertaintyReachesTheLayerAndTracks) 
 }
 
 TEST(ControllerClosedLoop, SuperTwistingWithoutUncertaintyDrivesSToZeroAndTracks) {
-  const ControllerSpec spec = paper_spec("st-itsmc");
+  const TestSpec spec = paper_spec("st-itsmc");
   // Super-twisting has no layer: measure the time s enters |s| <= 0.05 and how small it gets.
   const IdealRun x = ideal_run(spec, constant(0.05), 3.0);
   print_ideal("st-itsmc", x);
-  ASSERT_EQ(x.r.status, "ok") << x.r.reason;
+  ASSERT_EQ(x.r.status, RunStatus::ok) << x.r.reason;
   EXPECT_GT(x.t_enter, 0.0);
   EXPECT_LT(x.t_enter, 0.3);                 // measured 0.136 s
   EXPECT_LT(x.s_max_last.maxCoeff(), 1e-4);  // measured 1e-5
@@ -602,17 +637,17 @@ TEST(ControllerAllocation, CounterSeesEigenHeap) {
 
 TEST(ControllerAllocation, ComputeDoesNotAllocate) {
   const ArmModel nominal = test::ur3_nominal();
-  std::vector<ControllerSpec> specs;
-  for (const std::string& law : controller_laws()) specs.push_back(paper_spec(law));
+  std::vector<TestSpec> specs;
+  for (const std::string& law : law_names()) specs.push_back(paper_spec(law));
   for (const std::string method : {"refined_oustaloup", "grunwald_letnikov"}) {
-    ControllerSpec s = paper_spec("rbf-iitsmc");
+    TestSpec s = paper_spec("rbf-iitsmc");
     s.fractional.method = method;
     specs.push_back(s);
   }
   std::vector<TickInput> inputs;
   for (int k = 0; k < 50; ++k) inputs.push_back(input_at(k, 1e-4));
-  for (const ControllerSpec& spec : specs) {
-    auto c = make_controller(spec, nominal, 1e-4);
+  for (const TestSpec& spec : specs) {
+    auto c = make_controller(spec_of(spec), nominal, 1e-4);
     c->reset();
     VectorXd tau(kN);
     c->compute(inputs[0].t, inputs[0].q, inputs[0].dq, inputs[0].qd, inputs[0].dqd, inputs[0].ddqd, tau);
@@ -625,7 +660,8 @@ TEST(ControllerAllocation, ComputeDoesNotAllocate) {
 
 // ============================================================================ parameters
 
-void expect_rejected(const ControllerSpec& spec, const std::string& name) {
+void expect_rejected(const TestSpec& test_spec, const std::string& name) {
+  const ControllerSpec spec = spec_of(test_spec);
   const ArmModel nominal = test::ur3_nominal();
   try {
     validate(spec, kN);
@@ -637,45 +673,45 @@ void expect_rejected(const ControllerSpec& spec, const std::string& name) {
 }
 
 TEST(ControllerParameters, BadValuesAreRejectedNamingTheParameter) {
-  for (const std::string& law : controller_laws()) EXPECT_NO_THROW(validate(paper_spec(law), kN)) << law;
+  for (const std::string& law : law_names()) EXPECT_NO_THROW(validate(spec_of(paper_spec(law)), kN)) << law;
   struct Case {
     const char* law;
     const char* name;
-    void (*mutate)(ControllerSpec&);
+    void (*mutate)(TestSpec&);
   };
   const Case cases[] = {
-      {"rbf-iitsmc", "mu", [](ControllerSpec& s) { s.mu = 1.0; }},
-      {"rbf-iitsmc", "mu", [](ControllerSpec& s) { s.mu = 0.0; }},
-      {"rbf-iitsmc", "mu", [](ControllerSpec& s) { s.mu = std::nan(""); }},
-      {"rbf-iitsmc", "alpha", [](ControllerSpec& s) { s.alpha = 0.0; }},
-      {"rbf-iitsmc", "alpha", [](ControllerSpec& s) { s.alpha = 1.0; }},
-      {"itsmc", "alpha", [](ControllerSpec& s) { s.alpha = 0.0; }},
-      {"st-itsmc", "alpha", [](ControllerSpec& s) { s.alpha = 1.2; }},
-      {"rbf-iitsmc", "delta", [](ControllerSpec& s) { s.delta = 0.0; }},
-      {"rbf-iitsmc", "delta", [](ControllerSpec& s) { s.delta = -0.01; }},
-      {"rbf-iitsmc", "Phi", [](ControllerSpec& s) { s.Phi[2] = 0.0; }},
-      {"itsmc", "Phi", [](ControllerSpec& s) { s.Phi[0] = -0.05; }},
-      {"rbf-iitsmc", "eta", [](ControllerSpec& s) { s.eta[3] = -1.0; }},
-      {"rbf-iitsmc", "kp", [](ControllerSpec& s) { s.kp[0] = -20.0; }},
-      {"rbf-iitsmc", "ki", [](ControllerSpec& s) { s.ki[5] = -1.0; }},
-      {"rbf-iitsmc", "gamma", [](ControllerSpec& s) { s.rbf.gamma[1] = -5.0; }},
-      {"rbf-iitsmc", "sigma", [](ControllerSpec& s) { s.rbf.sigma = -0.01; }},
-      {"rbf-iitsmc", "K", [](ControllerSpec& s) { s.K[4] = std::nan(""); }},
-      {"itsmc", "K1", [](ControllerSpec& s) { s.K1[0] = -1.0; }},
-      {"itsmc", "K2", [](ControllerSpec& s) { s.K2[1] = -1.0; }},
-      {"st-itsmc", "k1", [](ControllerSpec& s) { s.k1[2] = -1.0; }},
-      {"st-itsmc", "k2", [](ControllerSpec& s) { s.k2[5] = -1.0; }},
-      {"computed-torque", "kp", [](ControllerSpec& s) { s.ct_kp[0] = -1.0; }},
-      {"computed-torque", "kd", [](ControllerSpec& s) { s.ct_kd[0] = -1.0; }},
+      {"rbf-iitsmc", "mu", [](TestSpec& s) { s.mu = 1.0; }},
+      {"rbf-iitsmc", "mu", [](TestSpec& s) { s.mu = 0.0; }},
+      {"rbf-iitsmc", "mu", [](TestSpec& s) { s.mu = std::nan(""); }},
+      {"rbf-iitsmc", "alpha", [](TestSpec& s) { s.alpha = 0.0; }},
+      {"rbf-iitsmc", "alpha", [](TestSpec& s) { s.alpha = 1.0; }},
+      {"itsmc", "alpha", [](TestSpec& s) { s.alpha = 0.0; }},
+      {"st-itsmc", "alpha", [](TestSpec& s) { s.alpha = 1.2; }},
+      {"rbf-iitsmc", "delta", [](TestSpec& s) { s.delta = 0.0; }},
+      {"rbf-iitsmc", "delta", [](TestSpec& s) { s.delta = -0.01; }},
+      {"rbf-iitsmc", "Phi", [](TestSpec& s) { s.Phi[2] = 0.0; }},
+      {"itsmc", "Phi", [](TestSpec& s) { s.Phi[0] = -0.05; }},
+      {"rbf-iitsmc", "eta", [](TestSpec& s) { s.eta[3] = -1.0; }},
+      {"rbf-iitsmc", "kp", [](TestSpec& s) { s.kp[0] = -20.0; }},
+      {"rbf-iitsmc", "ki", [](TestSpec& s) { s.ki[5] = -1.0; }},
+      {"rbf-iitsmc", "gamma", [](TestSpec& s) { s.rbf.gamma[1] = -5.0; }},
+      {"rbf-iitsmc", "sigma", [](TestSpec& s) { s.rbf.sigma = -0.01; }},
+      {"rbf-iitsmc", "K", [](TestSpec& s) { s.K[4] = std::nan(""); }},
+      {"itsmc", "K1", [](TestSpec& s) { s.K1[0] = -1.0; }},
+      {"itsmc", "K2", [](TestSpec& s) { s.K2[1] = -1.0; }},
+      {"st-itsmc", "k1", [](TestSpec& s) { s.k1[2] = -1.0; }},
+      {"st-itsmc", "k2", [](TestSpec& s) { s.k2[5] = -1.0; }},
+      {"computed-torque", "kp", [](TestSpec& s) { s.ct_kp[0] = -1.0; }},
+      {"computed-torque", "kd", [](TestSpec& s) { s.ct_kd[0] = -1.0; }},
       // wrong vector length
-      {"rbf-iitsmc", "eta", [](ControllerSpec& s) { s.eta = VectorXd::Constant(5, 30.0); }},
-      {"itsmc", "K", [](ControllerSpec& s) { s.K = VectorXd::Constant(7, 10.0); }},
-      {"st-itsmc", "k2", [](ControllerSpec& s) { s.k2 = VectorXd(); }},
-      {"rbf-iitsmc", "gamma", [](ControllerSpec& s) { s.rbf.gamma = VectorXd::Constant(5, 50.0); }},
-      {"computed-torque", "kd", [](ControllerSpec& s) { s.ct_kd = VectorXd::Constant(3, 40.0); }},
+      {"rbf-iitsmc", "eta", [](TestSpec& s) { s.eta = VectorXd::Constant(5, 30.0); }},
+      {"itsmc", "K", [](TestSpec& s) { s.K = VectorXd::Constant(7, 10.0); }},
+      {"st-itsmc", "k2", [](TestSpec& s) { s.k2 = VectorXd(); }},
+      {"rbf-iitsmc", "gamma", [](TestSpec& s) { s.rbf.gamma = VectorXd::Constant(5, 50.0); }},
+      {"computed-torque", "kd", [](TestSpec& s) { s.ct_kd = VectorXd::Constant(3, 40.0); }},
   };
   for (const Case& c : cases) {
-    ControllerSpec s = paper_spec(c.law);
+    TestSpec s = paper_spec(c.law);
     c.mutate(s);
     SCOPED_TRACE(std::string(c.law) + "." + c.name);
     expect_rejected(s, c.name);
@@ -684,42 +720,46 @@ TEST(ControllerParameters, BadValuesAreRejectedNamingTheParameter) {
 
 TEST(ControllerParameters, UnknownLawAndBadPeriodAreRejected) {
   const ArmModel nominal = test::ur3_nominal();
-  ControllerSpec s = paper_spec("pid");
-  try {
-    make_controller(s, nominal, 1e-4);
-    ADD_FAILURE() << "an unknown law was accepted";
-  } catch (const std::invalid_argument& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("pid"), std::string::npos) << m;
-    EXPECT_NE(m.find("rbf-iitsmc"), std::string::npos) << m;  // lists the allowed ones
+  Law law = Law::itsmc;
+  EXPECT_FALSE(string_to_law("pid", &law));  // an unknown name is no law ...
+  EXPECT_EQ(law, Law::itsmc);                // ... and leaves the value alone
+  for (Law l : all_laws()) {                 // every law's name reads back to it
+    Law back = Law::computed_torque;
+    EXPECT_TRUE(string_to_law(law_to_string(l), &back));
+    EXPECT_EQ(back, l);
   }
-  EXPECT_THROW(make_controller(paper_spec("itsmc"), nominal, 0.0), std::invalid_argument);
-  EXPECT_THROW(make_controller(paper_spec("itsmc"), nominal, -1e-4), std::invalid_argument);
+  EXPECT_EQ(law_names(), (std::vector<std::string>{"computed-torque", "itsmc", "st-itsmc", "rbf-iitsmc"}));
+  EXPECT_THROW(make_controller(spec_of(paper_spec("itsmc")), nominal, 0.0), std::invalid_argument);
+  EXPECT_THROW(make_controller(spec_of(paper_spec("itsmc")), nominal, -1e-4), std::invalid_argument);
 }
 
 TEST(ControllerParameters, TunableNamesAreTheSpecs) {
-  // SPEC §6: θ = [kp, ki, μ, η_1..η_6, γ_1..γ_6] are parameters of rbf-iitsmc.
-  const std::vector<std::string> rb = tunable_parameters("rbf-iitsmc");
+  // method.md §6.5: θ = [kp, ki, μ, η_1..η_6, γ_1..γ_6] are parameters of rbf-iitsmc.
+  const std::vector<std::string> rb = parameter_names(Law::rbf_iitsmc);
   for (const char* name : {"kp", "ki", "mu", "eta", "gamma", "alpha", "delta", "K", "Phi", "sigma"})
     EXPECT_NE(std::find(rb.begin(), rb.end(), name), rb.end()) << name;
-  EXPECT_TRUE(is_per_joint("rbf-iitsmc", "eta"));
-  EXPECT_TRUE(is_per_joint("rbf-iitsmc", "gamma"));
-  EXPECT_FALSE(is_per_joint("rbf-iitsmc", "mu"));
-  const std::vector<std::string> st = tunable_parameters("st-itsmc");
+  EXPECT_TRUE(parameter_of(Law::rbf_iitsmc, "eta").per_joint);
+  EXPECT_TRUE(parameter_of(Law::rbf_iitsmc, "gamma").per_joint);
+  EXPECT_FALSE(parameter_of(Law::rbf_iitsmc, "mu").per_joint);
+  const std::vector<std::string> st = parameter_names(Law::st_itsmc);
   EXPECT_NE(std::find(st.begin(), st.end(), "k1"), st.end());
   EXPECT_EQ(std::find(st.begin(), st.end(), "eta"), st.end());
-  EXPECT_THROW(tunable_parameters("pid"), std::invalid_argument);
-  EXPECT_THROW(is_per_joint("itsmc", "ki"), std::invalid_argument);
+  EXPECT_EQ(find_parameter(Law::itsmc, "ki"), nullptr);
+  EXPECT_THROW(parameter_of(Law::itsmc, "ki"), std::invalid_argument);
+  // Ranges (method.md §2–3): α, μ in (0, 1); δ, Φ > 0; gains >= 0.
+  EXPECT_FALSE(parameter_of(Law::rbf_iitsmc, "mu").range.contains(1.0));
+  EXPECT_FALSE(parameter_of(Law::itsmc, "Phi").range.contains(0.0));
+  EXPECT_TRUE(parameter_of(Law::st_itsmc, "k2").range.contains(0.0));
 }
 
 TEST(ControllerParameters, SetAndGetRoundTrip) {
-  for (const std::string& law : controller_laws()) {
-    for (const std::string& name : tunable_parameters(law)) {
-      SCOPED_TRACE(law + "." + name);
-      ControllerSpec s = paper_spec(law);
+  for (Law law : all_laws()) {
+    for (const std::string& name : parameter_names(law)) {
+      SCOPED_TRACE(std::string(law_to_string(law)) + "." + name);
+      ControllerSpec s = spec_of(paper_spec(law_to_string(law)));
       const double v = 0.37;  // valid for every parameter (mu, alpha in (0,1))
       set_parameter(s, name, -1, v);
-      if (is_per_joint(law, name)) {
+      if (parameter_of(law, name).per_joint) {
         for (int i = 0; i < kN; ++i) EXPECT_EQ(get_parameter(s, name, i), v);
         set_parameter(s, name, 3, 0.61);
         EXPECT_EQ(get_parameter(s, name, 3), 0.61);
@@ -733,28 +773,31 @@ TEST(ControllerParameters, SetAndGetRoundTrip) {
       EXPECT_NO_THROW(validate(s, kN));
     }
   }
-  // The written value reaches the law: kp of computed-torque is its ct_kp, kp of rbf-iitsmc its kp.
-  ControllerSpec ct = paper_spec("computed-torque");
+  // The written value reaches the law's own field: kp of computed-torque, kp of rbf-iitsmc.
+  ControllerSpec ct = spec_of(paper_spec("computed-torque"));
   set_parameter(ct, "kp", 1, 123.0);
-  EXPECT_EQ(ct.ct_kp[1], 123.0);
-  ControllerSpec rb = paper_spec("rbf-iitsmc");
+  EXPECT_EQ(std::get<ComputedTorqueParams>(ct.params).kp[1], 123.0);
+  ControllerSpec rb = spec_of(paper_spec("rbf-iitsmc"));
   set_parameter(rb, "kp", 1, 23.0);
   set_parameter(rb, "gamma", 5, 77.0);
   set_parameter(rb, "mu", -1, 0.42);
-  EXPECT_EQ(rb.kp[1], 23.0);
-  EXPECT_EQ(rb.rbf.gamma[5], 77.0);
-  EXPECT_EQ(rb.mu, 0.42);
+  const RbfIitsmcParams& p = std::get<RbfIitsmcParams>(rb.params);
+  EXPECT_EQ(p.kp[1], 23.0);
+  EXPECT_EQ(p.gamma[5], 77.0);
+  EXPECT_EQ(p.mu, 0.42);
+  EXPECT_EQ(p.fractional_settings().mu, 0.42);  // the filter is built with the law's mu
+  EXPECT_EQ(p.rbf_settings().gamma[5], 77.0);
 }
 
 TEST(ControllerParameters, UnknownNamesThrow) {
-  ControllerSpec it = paper_spec("itsmc");
+  ControllerSpec it = spec_of(paper_spec("itsmc"));
   EXPECT_THROW(set_parameter(it, "bogus", -1, 1.0), std::invalid_argument);
   EXPECT_THROW(get_parameter(it, "bogus", -1), std::invalid_argument);
   // A name of another law is unknown to this one.
   EXPECT_THROW(set_parameter(it, "ki", -1, 1.0), std::invalid_argument);
   EXPECT_THROW(get_parameter(it, "ki", 0), std::invalid_argument);
   EXPECT_THROW(get_parameter(it, "gamma", 0), std::invalid_argument);
-  ControllerSpec rb = paper_spec("rbf-iitsmc");
+  ControllerSpec rb = spec_of(paper_spec("rbf-iitsmc"));
   EXPECT_THROW(set_parameter(rb, "k1", -1, 1.0), std::invalid_argument);
   EXPECT_THROW(get_parameter(rb, "kd", 0), std::invalid_argument);
   try {

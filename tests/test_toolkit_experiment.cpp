@@ -178,9 +178,9 @@ TEST(ExperimentConfig, OverridesReachTheExperiment) {
                   "seed=7"};
   const Experiment x = load_full(config_path("default.toml"), lo);
   EXPECT_DOUBLE_EQ(x.scenario.horizon, 2.5);
-  EXPECT_EQ(x.plant.kind, "analytic");
+  EXPECT_EQ(x.plant.kind, PlantKind::analytic);
   EXPECT_EQ(x.seed, 7u);
-  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(x.selected().kp[i], i + 1.0);
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(std::get<RbfIitsmcParams>(x.selected().params).kp[i], i + 1.0);
   // the perturbation makes the true model heavier (+20 %)
   EXPECT_NEAR(x.true_model.links[1].mass, 1.2 * x.nominal.links[1].mass, 1e-12);
 }
@@ -196,17 +196,17 @@ TEST(ExperimentParamsFile, ValuesReplaceTheConfigs) {
   LoadOptions lo;
   lo.params_file = p;
   const Experiment x = load_full(config_path("default.toml"), lo);
-  const ControllerSpec& s = x.selected();
-  EXPECT_EQ(s.law, "rbf-iitsmc");
+  EXPECT_EQ(x.selected().law(), Law::rbf_iitsmc);
+  const RbfIitsmcParams& s = std::get<RbfIitsmcParams>(x.selected().params);
   for (int i = 0; i < 6; ++i) {
     EXPECT_DOUBLE_EQ(s.kp[i], 25.0);
     EXPECT_DOUBLE_EQ(s.ki[i], 40.0);
     EXPECT_DOUBLE_EQ(s.eta[i], 40.0 + i);
-    EXPECT_DOUBLE_EQ(s.rbf.gamma[i], 12.0);
+    EXPECT_DOUBLE_EQ(s.gamma[i], 12.0);
     EXPECT_DOUBLE_EQ(s.K[i], 10.0);  // not in the params file: the config's
   }
   EXPECT_DOUBLE_EQ(s.mu, 0.7);
-  EXPECT_DOUBLE_EQ(get_parameter(s, "mu", -1), 0.7);
+  EXPECT_DOUBLE_EQ(get_parameter(x.selected(), "mu", -1), 0.7);
 }
 
 TEST(ExperimentParamsFile, BadNamesAndValuesNameTheParamsFile) {

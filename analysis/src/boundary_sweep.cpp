@@ -72,14 +72,15 @@ BoundarySweep run_boundary_sweep(const Experiment& x, const BoundarySweepSetting
   validate(s);
   const ControllerSpec& base = x.selected();
   const int n = x.nominal.dof();
-  // Throws for a law without this width (is_per_joint names the law's parameters).
-  if (s.param == "delta" && is_per_joint(base.law, "delta"))
-    throw std::invalid_argument("sweep: delta of " + base.law + " is unexpectedly per joint");
-  if (s.param == "Phi") is_per_joint(base.law, "Phi");
+  // Throws for a law without this width (parameter_of names the law's parameters).
+  const ParameterInfo& swept = parameter_of(base.law(), s.param);
+  if (s.param == "delta" && swept.per_joint)
+    throw std::invalid_argument(std::string("sweep: delta of ") + law_to_string(base.law()) +
+                                " is unexpectedly per joint");
 
   BoundarySweep out;
   out.param = s.param;
-  out.law = base.law;
+  out.law = base.law();
   for (int j = 0; j < n; ++j) out.chosen.push_back(get_parameter(base, s.param, s.param == "delta" ? -1 : j));
 
   const std::vector<double> m = sweep_multipliers(s.span, s.points);
@@ -153,7 +154,7 @@ std::vector<SweepCurveFit> fit_boundary_sweep(const BoundarySweep& sweep, const 
       c.joint = static_cast<int>(j);
       c.metric = metric;
       for (const BoundarySweepPoint& p : sweep.points) {
-        if (p.status != "ok" || p.metrics.size() <= j) continue;
+        if (p.status != RunStatus::ok || p.metrics.size() <= j) continue;
         c.x.push_back(p.value[j]);
         c.y.push_back(c.metric == "mae_ss" ? p.metrics[j].mae_ss : p.metrics[j].chatter_pp);
       }

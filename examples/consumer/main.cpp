@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   armtune::RunOptions run;
   run.record = true;
   const armtune::RunResult r = loop.run(x.selected(), run);
-  std::printf("%s: %s, J = %.6g, joint-1 max|e| = %.3e rad\n", x.controller.c_str(), r.status.c_str(), r.J,
-              r.metrics.empty() ? 0.0 : r.metrics[0].max_abs_e);
-  return r.status == "ok" ? 0 : 1;
+  std::printf("%s: %s, J = %.6g, joint-1 max|e| = %.3e rad\n", armtune::law_to_string(x.controller),
+              armtune::run_status_to_string(r.status), r.J, r.metrics.empty() ? 0.0 : r.metrics[0].max_abs_e);
+  return r.ok() ? 0 : 1;
 }

@@ -3,7 +3,15 @@
 #include <cmath>
 #include <sstream>
 
+#include "armtune/config/enum_names.hpp"
+
 namespace armtune {
+
+const char* run_status_to_string(RunStatus status) {
+  static constexpr EnumName<RunStatus> kNames[] = {
+      {RunStatus::ok, "ok"}, {RunStatus::diverged, "diverged"}, {RunStatus::truncated, "truncated"}};
+  return enum_to_string(kNames, status);
+}
 
 namespace {
 std::string joint_reason(const char* what, Eigen::Index i, double value, double limit) {
@@ -46,7 +54,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     const Eigen::Index rows = (ticks_ + dec - 1) / dec;
     r.trace.t.reserve(static_cast<std::size_t>(rows));
     for (SampleMatrix* m : {&r.trace.q, &r.trace.dq, &r.trace.q_ref, &r.trace.e, &r.trace.tau}) m->setZero(rows, n);
-    if (spec.law != "computed-torque") r.trace.s.setZero(rows, n);
+    if (law_has_surface(spec.law())) r.trace.s.setZero(rows, n);
   }
 
   // Initial state: q(0) = q_d(0) + e(0), dq(0) = dq_d(0) + ė(0).
@@ -89,7 +97,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     if (pe.saturation) tau_ = tau_.cwiseMax(-true_.effort_limit).cwiseMin(true_.effort_limit);
     e_ = q - q_d_;
     if (!tau_.allFinite()) {
-      r.status = "diverged";
+      r.status = RunStatus::diverged;
       r.reason = "the controller produced a non-finite torque";
       break;
     }
@@ -113,13 +121,13 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     if ((k + 1) % options.bound_check_ticks == 0) {
       const double lower = accumulator_.lower_bound().J;
       if (lower > cost_.ceiling) {
-        r.status = "diverged";
+        r.status = RunStatus::diverged;
         r.reason = "cost passed the feasibility ceiling " + std::to_string(cost_.ceiling);
         ++k;
         break;
       }
       if (lower > options.bound) {
-        r.status = "truncated";
+        r.status = RunStatus::truncated;
         r.reason = "cost lower bound passed the given bound";
         ++k;
         break;
@@ -129,7 +137,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     const Eigen::VectorXd& qn = plant_->q();
     const Eigen::VectorXd& dqn = plant_->dq();
     if (!qn.allFinite() || !dqn.allFinite()) {
-      r.status = "diverged";
+      r.status = RunStatus::diverged;
       r.reason = "the plant state became non-finite";
       ++k;
       break;
@@ -138,11 +146,11 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     for (int i = 0; i < n && !out; ++i) {
       const double ei = std::abs(qn[i] - q_d_[i]);
       if (ei > scenario_.max_abs_error) {
-        r.status = "diverged";
+        r.status = RunStatus::diverged;
         r.reason = joint_reason("|e|", i, ei, scenario_.max_abs_error);
         out = true;
       } else if (std::abs(dqn[i]) > rate_bound[i]) {
-        r.status = "diverged";
+        r.status = RunStatus::diverged;
         r.reason = joint_reason("|dq|", i, std::abs(dqn[i]), rate_bound[i]);
         out = true;
       }
@@ -154,18 +162,18 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   }
   r.ticks = k;
   r.t_stop = static_cast<double>(k) * Tc;
-  if (r.status == "ok") {
+  if (r.ok()) {
     r.cost = accumulator_.finish();
     r.J = r.cost.J;
     if (!(r.J <= cost_.ceiling)) {
-      r.status = "diverged";
+      r.status = RunStatus::diverged;
       r.reason = "cost passed the feasibility ceiling " + std::to_string(cost_.ceiling);
     }
   } else {
     r.cost = accumulator_.lower_bound();
   }
-  if (r.status == "diverged") r.J = cost_.penalty * (2.0 - r.t_stop / T);
-  if (r.status == "truncated") r.J = r.cost.J;
+  if (r.diverged()) r.J = cost_.penalty * (2.0 - r.t_stop / T);
+  if (r.truncated()) r.J = r.cost.J;
   if (options.record) {
     if (r.ticks < ticks_) {
       r.trace.e_full.conservativeResize(r.ticks, n);

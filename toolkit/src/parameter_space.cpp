@@ -4,33 +4,37 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "armtune/config/format.hpp"
+
 namespace armtune {
 
 std::string ParameterDef::label() const { return joint < 0 ? name : name + std::to_string(joint + 1); }
 
-ParameterSpace::ParameterSpace(std::string law, int n, std::vector<ParameterDef> defs)
-    : law_(std::move(law)), n_(n), defs_(std::move(defs)) {
-  const std::vector<std::string> names = tunable_parameters(law_);
+ParameterSpace::ParameterSpace(Law law, int n, std::vector<ParameterDef> defs)
+    : law_(law), n_(n), defs_(std::move(defs)) {
   for (std::size_t i = 0; i < defs_.size(); ++i) {
     const ParameterDef& d = defs_[i];
     const std::string where = "tuning.parameter[" + std::to_string(i) + "] (" + d.label() + ")";
-    if (std::find(names.begin(), names.end(), d.name) == names.end()) {
-      std::string allowed;
-      for (const auto& s : names) allowed += (allowed.empty() ? "" : ", ") + s;
-      throw std::invalid_argument(where + ": '" + d.name + "' is not a parameter of " + law_ + " (allowed: " + allowed + ")");
+    const ParameterInfo* info = nullptr;
+    try {
+      info = &parameter_of(law_, d.name);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(where + ": " + e.what());
     }
-    if (d.joint >= 0 && !is_per_joint(law_, d.name))
+    if (d.joint >= 0 && !info->per_joint)
       throw std::invalid_argument(where + ": " + d.name + " is a scalar: joint must be 0 (all)");
     if (d.joint >= n_) throw std::invalid_argument(where + ": joint must be in 0.." + std::to_string(n_));
-    const Range r = parameter_range(d.name);
+    const Range& r = info->range;
     if (d.tuned) {
-      if (!(d.lower < d.upper)) throw std::invalid_argument(where + ": lower must be < upper");
+      const std::string bounds = "[" + format_number(d.lower) + ", " + format_number(d.upper) + "]";
+      if (!(d.lower < d.upper)) throw std::invalid_argument(where + ": bounds " + bounds + ": lower must be < upper");
       if (!r.contains(d.lower) || !r.contains(d.upper))
-        throw std::invalid_argument(where + ": bounds must lie in the allowed range " + r.describe());
-      if (d.log_scale && !(d.lower > 0.0)) throw std::invalid_argument(where + ": a log scale needs lower > 0");
+        throw std::invalid_argument(where + ": bounds " + bounds + ": must lie in the allowed range " + r.describe());
+      if (d.log_scale && !(d.lower > 0.0))
+        throw std::invalid_argument(where + ": bounds " + bounds + ": a log scale needs lower > 0");
       tuned_.push_back(i);
     } else if (!r.contains(d.value)) {
-      throw std::invalid_argument(where + ": value must be " + r.describe());
+      throw std::invalid_argument(where + ": value = " + format_number(d.value) + ": must be " + r.describe());
     }
   }
   if (tuned_.empty()) throw std::invalid_argument("tuning: no parameter is tuned");

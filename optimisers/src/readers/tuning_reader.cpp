@@ -29,7 +29,7 @@ void validated(const S& s, const ConfigNode& where) {
 
 TuningConfig read_tuning(const ConfigNode& node, int n) {
   TuningConfig t;
-  t.law = node.string("law", controller_laws());
+  string_to_law(node.string("law", law_names()), &t.law);
   const std::vector<std::string> names = optimizer_names();
   t.optimizer = node.string("optimizer", names);
   t.stop.max_evaluations = size_value(node, "budget", 1, 100000000);

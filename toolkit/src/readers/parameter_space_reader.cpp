@@ -4,7 +4,7 @@
 
 namespace armtune {
 
-ParameterSpace read_parameter_space(const ConfigNode& node, const std::string& law, int n) {
+ParameterSpace read_parameter_space(const ConfigNode& node, Law law, int n) {
   std::vector<ParameterDef> defs;
   const std::vector<ConfigNode> entries = node.table_array("parameter");
   if (entries.empty()) node.fail("parameter", "missing: at least one [[tuning.parameter]] is required");

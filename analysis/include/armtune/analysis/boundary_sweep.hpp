@@ -41,7 +41,7 @@ struct BoundarySweepPoint {
   std::size_t index = 0;              // k
   double multiplier = 1.0;            // m_k
   std::vector<double> value;          // x_kj per joint (n), unit of e (delta) or of s (Phi)
-  std::string status = "ok";          // RunResult::status ("ok" | "diverged" | "truncated")
+  RunStatus status = RunStatus::ok;  // how the run ended
   std::string reason;                 // why a run stopped early
   double J = 0.0;                     // SPEC §6 cost of the run
   std::vector<JointMetrics> metrics;  // per joint (n); empty if the run did not record them
@@ -50,7 +50,7 @@ struct BoundarySweepPoint {
 
 struct BoundarySweep {
   std::string param;                       // "delta" | "Phi"
-  std::string law;                         // the swept law
+  Law law = Law::rbf_iitsmc;                         // the swept law
   std::vector<double> chosen;              // x at m = 1, per joint (n)
   std::vector<BoundarySweepPoint> points;  // by index k (independent of the thread count)
   int threads_used = 1;

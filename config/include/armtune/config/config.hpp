@@ -3,6 +3,7 @@
 #pragma once
 
 #include "armtune/config/document.hpp"
+#include "armtune/config/enum_names.hpp"
 #include "armtune/config/error.hpp"
 #include "armtune/config/format.hpp"
 #include "armtune/config/node.hpp"

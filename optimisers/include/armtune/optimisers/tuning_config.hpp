@@ -10,7 +10,7 @@
 namespace armtune {
 
 struct TuningConfig {
-  std::string law;           // the law whose parameters are tuned
+  Law law = Law::rbf_iitsmc;  // the law whose parameters are tuned
   std::string optimizer;     // a name of optimizer_names()
   StopCriteria stop;
   OptimizerSettings settings;

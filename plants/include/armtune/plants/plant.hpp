@@ -56,13 +56,24 @@ class Plant {
   virtual std::string name() const = 0;
 };
 
+// The plants behind make_plant: the joint-space model (method.md §1.10) or the Open Dynamics
+// Engine multibody model (§1.11).
+enum class PlantKind { analytic, ode };
+
+// "analytic" | "ode" (the config and CLI names).
+const char* plant_kind_to_string(PlantKind kind);
+// The kind called `name`; false (and *kind untouched) for an unknown name.
+bool string_to_plant_kind(const std::string& name, PlantKind* kind);
+// {"analytic", "ode"}.
+std::vector<std::string> plant_kind_names();
+
 struct PlantSettings {
-  std::string kind = "analytic";  // "analytic" | "ode"
+  PlantKind kind = PlantKind::analytic;
   Integrator integrator = Integrator::ode3;  // analytic only
   double step = 1e-4;  // internal step h, s
 };
 
-// The plant for `true_model` (the perturbed arm). Throws std::invalid_argument on a bad kind.
+// The plant for `true_model` (the perturbed arm).
 std::unique_ptr<Plant> make_plant(const ArmModel& true_model, const PlantLoads& loads,
                                   const PlantSettings& settings);
 

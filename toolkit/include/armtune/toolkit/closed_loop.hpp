@@ -51,8 +51,16 @@ struct Trace {
   Eigen::Index rows = 0;
 };
 
+// How a run ended (method.md §4.3, §6.3–6.4): it ran to the horizon, it failed (diverged,
+// non-finite values, a state bound or the cost ceiling: scored with the penalty), or it stopped
+// because its cost's lower bound passed the bound it was given.
+enum class RunStatus { ok, diverged, truncated };
+
+// "ok" | "diverged" | "truncated" (as written in records and tables).
+const char* run_status_to_string(RunStatus status);
+
 struct RunResult {
-  std::string status = "ok";  // "ok" | "diverged" | "truncated"
+  RunStatus status = RunStatus::ok;
   std::string reason;         // why a run stopped early
   double t_stop = 0.0;        // s, time reached
   long ticks = 0;
@@ -60,8 +68,9 @@ struct RunResult {
   CostBreakdown cost;         // the terms (of the part that ran)
   std::vector<JointMetrics> metrics;  // when recorded
   Trace trace;                        // when recorded
-  bool truncated() const { return status == "truncated"; }
-  bool diverged() const { return status == "diverged"; }
+  bool ok() const { return status == RunStatus::ok; }
+  bool truncated() const { return status == RunStatus::truncated; }
+  bool diverged() const { return status == RunStatus::diverged; }
 };
 
 // One closed loop: owns the plant (built once) and reuses it for every run. Not thread-safe:

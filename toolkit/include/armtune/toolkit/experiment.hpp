@@ -1,5 +1,5 @@
 // One experiment config (configs/*.toml): the arm, the plant, the scenario, every controller's
-// parameters, metrics, cost and output settings — loaded and validated together (SPEC §5–6).
+// parameters, metrics, cost and output settings — loaded and validated together (method.md §4–6).
 #pragma once
 
 #include <cstdint>
@@ -27,8 +27,8 @@ struct Experiment {
   ArmModel true_model;  // the plant: nominal perturbed by the scenario
   PlantSettings plant;
   Scenario scenario;
-  std::string controller;                          // the selected law
-  std::map<std::string, ControllerSpec> controllers;  // every law present in [controllers]
+  Law controller = Law::rbf_iitsmc;           // the selected law
+  std::map<Law, ControllerSpec> controllers;  // every law present in [controllers]
   MetricsSettings metrics;
   CostSettings cost;
   int decimation = 1;

@@ -213,18 +213,24 @@ class GrunwaldLetnikovIntegral final : public FractionalIntegral {
   long samples_ = 0;
 };
 
-// What the config selects (SPEC §3). Initial values mirror the config defaults; mu must be set.
-struct FractionalSettings {
+// How D^{-mu} is approximated (method.md §2.2), as the config selects it: everything but the
+// order mu, which is a parameter of the law (laws.hpp). Initial values mirror the config
+// defaults.
+struct FractionalApproximation {
   std::string method = "oustaloup";  // "oustaloup" | "refined_oustaloup" | "grunwald_letnikov"
-  double mu = std::numeric_limits<double>::quiet_NaN();  // in (0, 1)
-  double omega_b = 1e-3, omega_h = 1e3;                  // rad/s (filters)
-  int order = 5;                                         // N (filters)
-  // filters: "first_order" | "zero_order" (SPEC §3 writes the zero-order formula; first_order is
-  // our default, see InputHold).
+  double omega_b = 1e-3, omega_h = 1e3;  // rad/s (filters)
+  int order = 5;                         // N (filters)
+  // filters: "first_order" | "zero_order" (method.md §2.2.4: the zero-order formula is the
+  // paper's; first_order is our default, see InputHold).
   std::string hold = "first_order";
-  double refined_b = 10.0, refined_d = 9.0;              // refined_oustaloup
+  double refined_b = 10.0, refined_d = 9.0;  // refined_oustaloup
   int memory = 0;         // grunwald_letnikov: 0 = full, else L samples
   double horizon = 20.0;  // s; grunwald_letnikov full memory sizes its buffer to horizon/T + 1
+};
+
+// The approximation plus the order mu: what make_fractional_integral builds from.
+struct FractionalSettings : FractionalApproximation {
+  double mu = std::numeric_limits<double>::quiet_NaN();  // in (0, 1)
 };
 
 // The integral selected by settings.method for n channels and sample period T (s). Throws

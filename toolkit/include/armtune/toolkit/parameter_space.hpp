@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "armtune/config/range.hpp"
-#include "armtune/toolkit/controller.hpp"
+#include "armtune/toolkit/laws.hpp"
 
 namespace armtune {
 
@@ -28,10 +28,10 @@ class ParameterSpace {
   ParameterSpace() = default;
   // Validates names against `law` (n joints) and bounds against the parameter's allowed range;
   // throws std::invalid_argument naming the entry.
-  ParameterSpace(std::string law, int n, std::vector<ParameterDef> defs);
+  ParameterSpace(Law law, int n, std::vector<ParameterDef> defs);
 
   std::size_t dimension() const { return tuned_.size(); }
-  const std::string& law() const { return law_; }
+  Law law() const { return law_; }
   const std::vector<ParameterDef>& definitions() const { return defs_; }
   // The tuned entries, in the order of the normalised coordinates.
   std::vector<const ParameterDef*> tuned() const;
@@ -45,7 +45,7 @@ class ParameterSpace {
   void apply(const double* x, ControllerSpec& spec) const;
 
  private:
-  std::string law_;
+  Law law_ = Law::rbf_iitsmc;
   int n_ = 0;
   std::vector<ParameterDef> defs_;
   std::vector<std::size_t> tuned_;  // indices into defs_

@@ -8,17 +8,22 @@
 
 namespace armtune {
 
-// Initial values mirror the config defaults (SPEC §4: m = 7 centres on [-1.5, 1.5], b = 1,
-// sigma = 0.01); gamma has no default and must have n entries.
-struct RbfSettings {
+// The network's layout: centres and widths. Initial values mirror the config defaults
+// (m = 7 centres on [-1.5, 1.5], b = 1).
+struct RbfLayout {
   int nodes = 7;            // m >= 1 (ignored when `centres` is given)
   double centre_lo = -1.5;  // unit of s; centres c_i = lo + i (hi - lo)/(m - 1) in every
   double centre_hi = 1.5;   //   dimension (m = 1: the midpoint); hi >= lo
   double width = 1.0;       // b > 0, unit of s, for every node (ignored when `widths` given)
   Eigen::MatrixXd centres;  // optional explicit centres, m × n (row i = c_i); empty = spread
   Eigen::VectorXd widths;   // optional explicit widths b_i > 0 (m); empty = `width`
-  Eigen::VectorXd gamma;    // learning rates γ_j >= 0 (n), 1/s per unit of s²
-  double sigma = 0.01;      // leakage σ >= 0
+};
+
+// Layout plus the weight law's gains (the tuned part lives in the law's parameters,
+// laws.hpp, and is copied in when the network is built). gamma has no default.
+struct RbfSettings : RbfLayout {
+  Eigen::VectorXd gamma;  // learning rates γ_j >= 0 (n), 1/s per unit of s²
+  double sigma = 0.01;    // leakage σ >= 0
 };
 
 class RbfNetwork {

@@ -1,5 +1,5 @@
-// Loading an experiment config (configs/*.toml) with full validation, and parameter files
-// (best_params.toml) written over a law's table.
+// Loading an experiment config (configs/*.toml) with full validation (a --params file is
+// written over the law's table first: params_file.hpp).
 #pragma once
 
 #include <string>
@@ -7,6 +7,7 @@
 
 #include "armtune/config/document.hpp"
 #include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/readers/params_file.hpp"
 
 namespace armtune {
 
@@ -22,11 +23,5 @@ struct LoadOptions {
 // value. With options.check_unknown, unknown keys are rejected too; otherwise call
 // experiment.doc->check_unknown() after the other sections were read.
 Experiment load_experiment(const std::string& path, const LoadOptions& options = {});
-
-// Writes the values of a parameter file (flat TOML: name = value or [n values], an optional
-// `law` and an optional [meta] table of provenance) over [controllers.<law>] before the
-// experiment is read. Names and values are checked against the law (errors name the params
-// file); n: the arm's joints.
-void apply_params_file(ConfigDoc& doc, const std::string& params_file, const std::string& law, int n);
 
 }  // namespace armtune

@@ -10,6 +10,6 @@ namespace armtune {
 
 // Reads `[[parameter]]` entries (name, joint (0 = all, 1..n), lower, upper, scale = "linear" |
 // "log", tuned, value) of a [tuning] table. Throws ConfigError naming file and key.
-ParameterSpace read_parameter_space(const ConfigNode& node, const std::string& law, int n);
+ParameterSpace read_parameter_space(const ConfigNode& node, Law law, int n);
 
 }  // namespace armtune
