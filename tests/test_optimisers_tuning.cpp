@@ -24,7 +24,9 @@ struct TuningSetup {
 
 TuningSetup load(const std::vector<std::string>& extra = {}) {
   LoadOptions lo;
-  lo.overrides = {"plant.kind=\"analytic\"", "scenario.horizon=1.0", "metrics.t_ss=0.5"};
+  // Unlimited torque: no sampled θ fails, so every run without early termination is complete.
+  lo.overrides = {"plant.kind=\"analytic\"", "scenario.horizon=1.0", "metrics.t_ss=0.5",
+                  "scenario.practical.saturation=false"};
   lo.overrides.push_back("tuning.aspso.swarm_size=6");
   lo.overrides.push_back("tuning.pso.swarm_size=6");
   for (const auto& e : extra) lo.overrides.push_back(e);

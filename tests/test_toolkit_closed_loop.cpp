@@ -5,24 +5,22 @@
 // exactly k ticks (checked by replaying the controller on the recorded states); saturation; and
 // the analytic and ODE plants agree on the default scenario.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
-
-#include <nlohmann/json.hpp>
 
 #include "armtune/toolkit/closed_loop.hpp"
 #include "armtune/toolkit/cost_terms.hpp"
 #include "armtune/toolkit/experiment.hpp"
-#include "armtune/toolkit/run_record.hpp"
 #include "armtune/toolkit/readers/experiment_reader.hpp"
+#include "armtune/toolkit/run_record.hpp"
 
 namespace armtune {
 namespace {
@@ -44,8 +42,7 @@ Experiment load(const std::string& path, const std::vector<std::string>& sets, c
 
 // The paper scenario on the analytic plant, short.
 std::vector<std::string> short_paper(double horizon, double t_ss) {
-  return {"plant.kind=analytic", "scenario.horizon=" + std::to_string(horizon),
-          "metrics.t_ss=" + std::to_string(t_ss)};
+  return {"plant.kind=analytic", "scenario.horizon=" + std::to_string(horizon), "metrics.t_ss=" + std::to_string(t_ss)};
 }
 
 // Every number in the JSON is finite and nothing is null (result_json writes non-finite as null).
@@ -84,7 +81,10 @@ void expect_diverged_properly(const RunResult& r, const Experiment& x, const std
 // ============================================================================ divergence
 
 TEST(ClosedLoopDivergence, HugeGainsStopEarlyWithTheDocumentedPenalty) {
-  const Experiment x = load(config_path("paper.toml"), short_paper(1.0, 0.5), "itsmc");
+  // Unlimited torque: with saturation the huge gain only chatters at the limits.
+  std::vector<std::string> sets = short_paper(1.0, 0.5);
+  sets.push_back("scenario.practical.saturation=false");
+  const Experiment x = load(config_path("paper.toml"), sets, "itsmc");
   ClosedLoop loop = x.make_loop();
   ControllerSpec spec = x.selected();
   set_parameter(spec, "K", -1, 1e6);  // K T = 100 >> 2: the sampled loop blows up
@@ -157,8 +157,8 @@ TEST(ClosedLoopBound, LooseBoundIsBitIdenticalAndTightBoundTruncates) {
     RunOptions tight;
     tight.bound = fraction * full.J;
     const RunResult t = loop.run(x.selected(), tight);
-    std::printf("[bound %.2f J] status %s at t = %.4f s, J_lower = %.6g (full J = %.6g)\n", fraction, run_status_to_string(t.status),
-                t.t_stop, t.J, full.J);
+    std::printf("[bound %.2f J] status %s at t = %.4f s, J_lower = %.6g (full J = %.6g)\n", fraction,
+                run_status_to_string(t.status), t.t_stop, t.J, full.J);
     EXPECT_EQ(t.status, RunStatus::truncated);
     EXPECT_TRUE(t.truncated());
     EXPECT_GT(t.J, tight.bound);
@@ -174,7 +174,8 @@ TEST(ClosedLoopBound, LooseBoundIsBitIdenticalAndTightBoundTruncates) {
 
 TEST(ClosedLoopCost, StreamingCostEqualsTheCostOfTheRecordedMetrics) {
   // An impact inside the horizon, so the recovery and settling logic takes part.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("armtune_ctl_closed_loop_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("armtune_ctl_closed_loop_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string cfg = (dir / "impact.toml").string();
   {
@@ -213,7 +214,8 @@ TEST(ClosedLoopCost, StreamingCostEqualsTheCostOfTheRecordedMetrics) {
 
 TEST(ClosedLoopNoise, SameSeedSameRunDifferentSeedDifferentRun) {
   const std::vector<std::string> noisy = {"plant.kind=analytic", "scenario.horizon=0.5", "metrics.t_ss=0.2",
-                                          "scenario.practical.noise_q_std=1e-5", "scenario.practical.noise_dq_std=1e-3"};
+                                          "scenario.practical.noise_q_std=1e-5",
+                                          "scenario.practical.noise_dq_std=1e-3"};
   auto with_seed = [&](int seed) {
     std::vector<std::string> s = noisy;
     s.push_back("seed=" + std::to_string(seed));
@@ -238,8 +240,8 @@ TEST(ClosedLoopNoise, SameSeedSameRunDifferentSeedDifferentRun) {
   EXPECT_FALSE(ra.trace.tau_full == rc.trace.tau_full);
   EXPECT_NE(ra.J, rc.J);
   // And the noise is there at all: the noise-free run differs.
-  const Experiment clean = load(config_path("paper.toml"), {"plant.kind=analytic", "scenario.horizon=0.5",
-                                                            "metrics.t_ss=0.2"});
+  const Experiment clean =
+      load(config_path("paper.toml"), {"plant.kind=analytic", "scenario.horizon=0.5", "metrics.t_ss=0.2"});
   ClosedLoop lq = clean.make_loop();
   const RunResult rq = lq.run(clean.selected(), ro);
   EXPECT_FALSE(rq.trace.tau_full == ra.trace.tau_full);
@@ -256,9 +258,10 @@ TEST(ClosedLoopDelay, AppliedTorqueIsTheCommandedOneKTicksLater) {
   for (const int k : {0, 1, 3}) {
     SCOPED_TRACE("delay_ticks = " + std::to_string(k));
     // a control period of 2 plant steps, as a slower controller would have
-    const Experiment x = load(config_path("paper.toml"),
-                              {"plant.kind=analytic", "scenario.horizon=0.2", "metrics.t_ss=0.1",
-                               "scenario.control_period=2e-4", "scenario.practical.delay_ticks=" + std::to_string(k)});
+    const Experiment x =
+        load(config_path("paper.toml"),
+             {"plant.kind=analytic", "scenario.horizon=0.2", "metrics.t_ss=0.1", "scenario.control_period=2e-4",
+              "scenario.practical.saturation=false", "scenario.practical.delay_ticks=" + std::to_string(k)});
     ASSERT_EQ(x.scenario.practical.delay_ticks, k);
     ClosedLoop loop = x.make_loop();
     RunOptions ro;
@@ -339,11 +342,41 @@ TEST(ClosedLoopSaturation, ClipsAtTheEffortLimits) {
     EXPECT_LE(rs.metrics[static_cast<std::size_t>(i)].max_abs_tau, limit[i]);
     sat_time = std::max(sat_time, rs.metrics[static_cast<std::size_t>(i)].saturated_time);
   }
-  std::printf("[saturation] status %s, max saturated_time = %.4f s, %ld samples at the limit\n", run_status_to_string(rs.status),
-              sat_time, at_limit);
+  std::printf("[saturation] status %s, max saturated_time = %.4f s, %ld samples at the limit\n",
+              run_status_to_string(rs.status), sat_time, at_limit);
   EXPECT_GT(sat_time, 0.0);
   EXPECT_GT(at_limit, 0);
   EXPECT_EQ(rs.status, RunStatus::ok) << rs.reason;
+}
+
+// Every shipped scenario saturates at the effort limits (method.md §4.2): no law's applied torque
+// ever passes them, and the record's max_tau_ratio is max |τ| / limit, at most 1 here and above 1
+// for the same run without limits (paper-unlimited.toml), so the check can fail.
+TEST(ClosedLoopSaturation, EveryLawOnTheShippedScenarioStaysWithinTheLimits) {
+  RunOptions ro;
+  ro.record = true;
+  for (const std::string& law : law_names()) {
+    SCOPED_TRACE(law);
+    const Experiment x = load(config_path("paper.toml"), short_paper(0.3, 0.1), law);
+    ASSERT_TRUE(x.scenario.practical.saturation);
+    ClosedLoop loop = x.make_loop();
+    const RunResult r = loop.run(x.selected(), ro);
+    const VectorXd& limit = x.true_model.effort_limit;
+    for (Eigen::Index k = 0; k < r.trace.tau_full.rows(); ++k)
+      for (Eigen::Index i = 0; i < limit.size(); ++i) ASSERT_LE(std::abs(r.trace.tau_full(k, i)), limit[i]);
+    for (std::size_t i = 0; i < r.metrics.size(); ++i) {
+      EXPECT_LE(r.metrics[i].max_tau_ratio, 1.0);
+      EXPECT_DOUBLE_EQ(r.metrics[i].max_tau_ratio, r.metrics[i].max_abs_tau / limit[static_cast<Eigen::Index>(i)]);
+    }
+  }
+  const Experiment u = load(config_path("paper-unlimited.toml"), short_paper(0.3, 0.1), "rbf-iitsmc");
+  ASSERT_FALSE(u.scenario.practical.saturation);
+  ClosedLoop loop = u.make_loop();
+  const RunResult r = loop.run(u.selected(), ro);
+  double worst = 0.0;
+  for (const JointMetrics& m : r.metrics) worst = std::max(worst, m.max_tau_ratio);
+  std::printf("[unlimited] hand-set rbf-iitsmc commands up to %.2f x the effort limit\n", worst);
+  EXPECT_GT(worst, 1.0);
 }
 
 // ============================================================================ two plants

@@ -62,8 +62,8 @@ RunErrors run_closed_form(FractionalIntegral& fi, double mu, double horizon, dou
     du << 0.0, 1.0;
     fi.step(u, du);
     if (t < 0.01 - 1e-12) continue;
-    const double exact[4] = {std::pow(t, mu) / g1, std::pow(t, 1.0 + mu) / g2,
-                             std::pow(t, mu - 1.0) / g0, std::pow(t, mu) / g1};
+    const double exact[4] = {std::pow(t, mu) / g1, std::pow(t, 1.0 + mu) / g2, std::pow(t, mu - 1.0) / g0,
+                             std::pow(t, mu) / g1};
     const double got[4] = {fi.value()[0], fi.value()[1], fi.derivative()[0], fi.derivative()[1]};
     for (int w = 0; w < kWindows; ++w)
       for (int i = 0; i < 4; ++i) r.e[w][i].add(t, got[i], gain * exact[i]);
@@ -77,8 +77,8 @@ void print_rows(const char* method, double mu, const RunErrors& r) {
     std::printf(
         "  %-22s mu=%.1f %-10s rel [0.01,20] %.2e [0.1,20] %.2e [1,20] %.2e | abs %.2e "
         "%.2e %.2e\n",
-        method, mu, names[i], r.e[0][i].max_rel, r.e[1][i].max_rel, r.e[2][i].max_rel,
-        r.e[0][i].max_abs, r.e[1][i].max_abs, r.e[2][i].max_abs);
+        method, mu, names[i], r.e[0][i].max_rel, r.e[1][i].max_rel, r.e[2][i].max_rel, r.e[0][i].max_abs,
+        r.e[1][i].max_abs, r.e[2][i].max_abs);
 }
 
 // The counter itself is checked by AllocationCounter.SeesMallocEigenAndOperatorNew
@@ -170,8 +170,8 @@ TEST(FractionalClosedForm, GrunwaldLetnikovShortMemoryInsideItsMemory) {
         et.add(t, fi.value()[1], std::pow(t, 1 + mu) / g2);
       }
     }
-    std::printf("  gl_short L=2000    mu=%.1f D^-mu 1 [0.01,0.2]: rel %.3e   D^-mu t: rel %.3e\n",
-                mu, e1.max_rel, et.max_rel);
+    std::printf("  gl_short L=2000    mu=%.1f D^-mu 1 [0.01,0.2]: rel %.3e   D^-mu t: rel %.3e\n", mu, e1.max_rel,
+                et.max_rel);
     EXPECT_LT(e1.max_rel, 0.5 * mu * (1 + mu) / 100.0 * 1.2);
     EXPECT_LT(et.max_rel, 0.02);
   }
@@ -181,6 +181,45 @@ TEST(FractionalClosedForm, GrunwaldLetnikovShortMemoryInsideItsMemory) {
 // w_j = Gamma(j+mu) / (Gamma(mu) Gamma(j+1)): an independent check of the recursion.
 double gl_weight_sum(double mu, long k) {
   return std::exp(std::lgamma(k + 1.0 + mu) - std::lgamma(1.0 + mu) - std::lgamma(k + 1.0));
+}
+
+// method.md §2.2.6: with the input held at c over [−h, 0) and after, D^{−μ} is the integral of a
+// constant from −h: c (t + h)^μ / Γ(1+μ), with the bounded derivative c (t + h)^{μ−1} / Γ(μ) at
+// t = 0 (without the history it would grow like t^{μ−1}). Checked for the filters and for
+// Grünwald–Letnikov from t = 0 on.
+TEST(FractionalHistory, HeldInputBeforeTheStartIsTheIntegralFromMinusH) {
+  const double T = 1e-4, h = 0.01, c = 0.7;
+  for (const char* method : {"oustaloup", "grunwald_letnikov"}) {
+    for (double mu : kMus) {
+      SCOPED_TRACE(std::string(method) + " mu " + std::to_string(mu));
+      FractionalSettings fs;
+      fs.method = method;
+      fs.mu = mu;
+      fs.horizon = 1.0;
+      fs.history = h;
+      auto fi = make_fractional_integral(fs, 1, T);
+      const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, c), du = Eigen::VectorXd::Zero(1);
+      fi->reset();
+      fi->start_with_history(u, std::lround(h / T));
+      double worst_value = 0.0, worst_rate = 0.0;
+      for (long k = 0; k <= 10000; ++k) {
+        fi->step(u, du);
+        const double t = static_cast<double>(k) * T;
+        const double value = c * std::pow(t + h, mu) / std::tgamma(1.0 + mu);
+        const double rate = c * std::pow(t + h, mu - 1.0) / std::tgamma(mu);
+        worst_value = std::max(worst_value, std::abs(fi->value()[0] / value - 1.0));
+        worst_rate = std::max(worst_rate, std::abs(fi->derivative()[0] / rate - 1.0));
+      }
+      std::printf("  history %s mu=%.1f: max rel error on [0, 1] s: value %.2e, derivative %.2e\n", method, mu,
+                  worst_value, worst_rate);
+      // Measured (printed) with ~1.5x margin: the filters' band error near t + h = 0.01 s
+      // (cf. FractionalClosedForm.Oustaloup), Grünwald–Letnikov's first-order error
+      // mu (1 + mu) / (2 k) with k >= h / T = 100 samples.
+      const bool gl = std::string(method) == "grunwald_letnikov";
+      EXPECT_LT(worst_value, gl ? 0.011 : 0.09);
+      EXPECT_LT(worst_rate, gl ? 0.002 : 0.04);
+    }
+  }
 }
 
 TEST(GrunwaldLetnikov, ConstantInputIsTheBinomialSumFullAndShortMemory) {
@@ -238,8 +277,7 @@ TEST(FractionalCrossCheck, OustaloupAgreesWithGrunwaldLetnikovOnASmoothInput) {
       max_ref = std::max(max_ref, std::abs(g.value()[0]));
     }
   }
-  std::printf("  oustaloup vs gl, sin(2t)+t/2, mu=0.5, [1,10] s: max |diff| %.3e (max |y| %.3f)\n",
-              max_diff, max_ref);
+  std::printf("  oustaloup vs gl, sin(2t)+t/2, mu=0.5, [1,10] s: max |diff| %.3e (max |y| %.3f)\n", max_diff, max_ref);
   EXPECT_LT(max_diff, 0.01 * max_ref);
 }
 
@@ -268,8 +306,7 @@ TEST(FractionalFilters, DerivativeOutputMatchesTheDifferenceOfValues) {
       prev1 = y;
       dprev = fi->derivative()[0];
     }
-    std::printf("  %s: max |central diff - derivative()| %.3e (max |derivative| %.3f)\n", method,
-                max_err, max_d);
+    std::printf("  %s: max |central diff - derivative()| %.3e (max |derivative| %.3f)\n", method, max_err, max_d);
     EXPECT_LT(max_err, 1e-5 * max_d) << method;
   }
 }
@@ -369,8 +406,8 @@ TEST(FractionalFilters, RealisationIsTheSpecFormula) {
   for (double w : {1e-3, 0.7, 40.0, 2e3}) {
     const std::complex<double> s(0, w);
     const double q = 1 - mu, b = rs.b, d = rs.d;
-    std::complex<double> g = std::pow(d * wh / b, q) * (d * s * s + b * wh * s) /
-                             (d * (1 - q) * s * s + b * wh * s + d * q) / s;
+    std::complex<double> g =
+        std::pow(d * wh / b, q) * (d * s * s + b * wh * s) / (d * (1 - q) * s * s + b * wh * s + d * q) / s;
     for (int k = -N; k <= N; ++k) {
       const double z = wb * std::pow(wh / wb, (k + N + (1 - q) / 2) / (2.0 * N + 1));
       const double p = wb * std::pow(wh / wb, (k + N + (1 + q) / 2) / (2.0 * N + 1));

@@ -40,6 +40,27 @@ ClosedLoop::ClosedLoop(const ArmModel& nominal, const ArmModel& true_model, cons
     throw std::invalid_argument("cost: need 0 < ceiling <= penalty");
 }
 
+// method.md §4.3: a state with |e_i| = |q_i − q_d,i| beyond scenario.max_abs_error, or |dq_i|
+// beyond max_rate_factor × the velocity limit, ends the run as diverged (q_d_: the reference at
+// the time of q).
+bool ClosedLoop::out_of_bounds(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, const Eigen::VectorXd& rate_bound,
+                               RunResult& r) const {
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double ei = std::abs(q[i] - q_d_[i]);
+    if (ei > scenario_.max_abs_error) {
+      r.status = RunStatus::diverged;
+      r.reason = joint_reason("|e|", i, ei, scenario_.max_abs_error);
+      return true;
+    }
+    if (std::abs(dq[i]) > rate_bound[i]) {
+      r.status = RunStatus::diverged;
+      r.reason = joint_reason("|dq|", i, std::abs(dq[i]), rate_bound[i]);
+      return true;
+    }
+  }
+  return false;
+}
+
 RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options) {
   const int n = nominal_.dof();
   const double Tc = scenario_.control_period;
@@ -77,6 +98,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     scenario_.reference.evaluate(t, q_d_, dq_d_, ddq_d_);
     const Eigen::VectorXd& q = plant_->q();
     const Eigen::VectorXd& dq = plant_->dq();
+    if (k > 0 && out_of_bounds(q, dq, rate_bound, r)) break;  // the state reached at t_k
     q_meas_ = q;
     dq_meas_ = dq;
     if (pe.noise_q_std > 0.0 || pe.noise_dq_std > 0.0) {
@@ -142,23 +164,10 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
       ++k;
       break;
     }
-    bool out = false;
-    for (int i = 0; i < n && !out; ++i) {
-      const double ei = std::abs(qn[i] - q_d_[i]);
-      if (ei > scenario_.max_abs_error) {
-        r.status = RunStatus::diverged;
-        r.reason = joint_reason("|e|", i, ei, scenario_.max_abs_error);
-        out = true;
-      } else if (std::abs(dqn[i]) > rate_bound[i]) {
-        r.status = RunStatus::diverged;
-        r.reason = joint_reason("|dq|", i, std::abs(dqn[i]), rate_bound[i]);
-        out = true;
-      }
-    }
-    if (out) {
-      ++k;
-      break;
-    }
+  }
+  if (k == ticks_ && r.ok()) {  // the state reached at the horizon T
+    scenario_.reference.evaluate(T, q_d_, dq_d_, ddq_d_);
+    out_of_bounds(plant_->q(), plant_->dq(), rate_bound, r);
   }
   r.ticks = k;
   r.t_stop = static_cast<double>(k) * Tc;

@@ -109,7 +109,8 @@ class RbfIitsmc final : public Controller {
       : spec_(p),
         nominal_(m),
         fractional_(make_fractional_integral(p.fractional_settings(), m.dof(), period)),
-        network_(p.rbf_settings(), m.dof(), period) {
+        network_(p.rbf_settings(), m.dof(), period),
+        history_samples_(std::lround(p.fractional.history / period)) {
     const int n = m.dof();
     for (Eigen::VectorXd* v : {&e_, &ed_, &u_, &du_, &s_, &a_}) v->setZero(n);
   }
@@ -128,6 +129,8 @@ class RbfIitsmc final : public Controller {
       phi_delta_with_derivative(e_[i], spec_.alpha, spec_.delta, u_[i], slope);
       du_[i] = slope * ed_[i];
     }
+    // method.md §2.2.6: before the first sample the input is held at φ_δ(e(0)) over the history.
+    if (fractional_->samples() == 0) fractional_->start_with_history(u_, history_samples_);
     fractional_->step(u_, du_);
     const Eigen::VectorXd& y = fractional_->value();
     const Eigen::VectorXd& yd = fractional_->derivative();
@@ -148,6 +151,7 @@ class RbfIitsmc final : public Controller {
   NominalModel nominal_;
   std::unique_ptr<FractionalIntegral> fractional_;
   RbfNetwork network_;
+  long history_samples_;  // samples of the input's history before t = 0
   Eigen::VectorXd e_, ed_, u_, du_, s_, a_;
 };
 

@@ -12,8 +12,7 @@ namespace {
 std::string num(double v) { return std::to_string(v); }
 
 void check_mu(double mu, const char* field) {
-  if (!(mu > 0.0 && mu < 1.0))
-    throw std::invalid_argument(std::string(field) + " must be in (0, 1), got " + num(mu));
+  if (!(mu > 0.0 && mu < 1.0)) throw std::invalid_argument(std::string(field) + " must be in (0, 1), got " + num(mu));
 }
 
 void check_band(double omega_b, double omega_h, int order, const char* prefix) {
@@ -21,8 +20,8 @@ void check_band(double omega_b, double omega_h, int order, const char* prefix) {
   if (!(omega_b > 0.0) || !std::isfinite(omega_b))
     throw std::invalid_argument(p + "omega_b must be finite and > 0 rad/s, got " + num(omega_b));
   if (!(omega_h > omega_b) || !std::isfinite(omega_h))
-    throw std::invalid_argument(p + "omega_h must be finite and > omega_b (" + num(omega_b) +
-                                ") rad/s, got " + num(omega_h));
+    throw std::invalid_argument(p + "omega_h must be finite and > omega_b (" + num(omega_b) + ") rad/s, got " +
+                                num(omega_h));
   if (order < 0 || order > 100)
     throw std::invalid_argument(p + "order must be in [0, 100], got " + std::to_string(order));
 }
@@ -66,9 +65,8 @@ void check_refined(const RefinedOustaloupSettings& s) {
     throw std::invalid_argument("refined_oustaloup.d must be finite and > 0, got " + num(s.d));
   const double bw = s.b * s.omega_h;
   if (!(bw * bw > 4.0 * s.d * s.d * s.mu * (1.0 - s.mu)))
-    throw std::invalid_argument(
-        "refined_oustaloup: (b omega_h)^2 must exceed 4 d^2 mu (1-mu) (real poles), got b = " +
-        num(s.b) + ", d = " + num(s.d) + ", omega_h = " + num(s.omega_h));
+    throw std::invalid_argument("refined_oustaloup: (b omega_h)^2 must exceed 4 d^2 mu (1-mu) (real poles), got b = " +
+                                num(s.b) + ", d = " + num(s.d) + ", omega_h = " + num(s.omega_h));
 }
 
 std::vector<FirstOrderSection> refined_sections(const RefinedOustaloupSettings& s) {
@@ -76,7 +74,7 @@ std::vector<FirstOrderSection> refined_sections(const RefinedOustaloupSettings& 
   // (d s + b wh) / (d mu s² + b wh s + d(1-mu)) = (1/mu) (s + z)/((s + p_fast)(s + p_slow)).
   const double a2 = s.d * s.mu, a1 = s.b * s.omega_h, a0 = s.d * (1.0 - s.mu);
   const double p_fast = (a1 + std::sqrt(a1 * a1 - 4.0 * a2 * a0)) / (2.0 * a2);  // no cancellation
-  const double p_slow = a0 / (a2 * p_fast);  // product of the roots is a0/a2
+  const double p_slow = a0 / (a2 * p_fast);                                      // product of the roots is a0/a2
   const double zero = s.b * s.omega_h / s.d;
   std::vector<FirstOrderSection> sections;
   sections.push_back({p_fast, zero - p_fast, 1.0});
@@ -92,12 +90,9 @@ double refined_gain(const RefinedOustaloupSettings& s) {
 }
 
 void check_channels_period(int n, double period) {
-  if (n < 1)
-    throw std::invalid_argument("fractional integral: n (channels) must be >= 1, got " +
-                                std::to_string(n));
+  if (n < 1) throw std::invalid_argument("fractional integral: n (channels) must be >= 1, got " + std::to_string(n));
   if (!(period > 0.0) || !std::isfinite(period))
-    throw std::invalid_argument("fractional integral: period T must be finite and > 0 s, got " +
-                                num(period));
+    throw std::invalid_argument("fractional integral: period T must be finite and > 0 s, got " + num(period));
 }
 
 }  // namespace
@@ -106,15 +101,9 @@ FractionalIntegral::~FractionalIntegral() = default;
 
 // ---------------------------------------------------------------- section cascade
 
-SectionCascadeIntegral::SectionCascadeIntegral(std::string name, double mu, int n, double period,
-                                               double gain, std::vector<FirstOrderSection> sections,
-                                               InputHold hold)
-    : name_(std::move(name)),
-      mu_(mu),
-      period_(period),
-      gain_(gain),
-      sections_(std::move(sections)),
-      hold_(hold) {
+SectionCascadeIntegral::SectionCascadeIntegral(std::string name, double mu, int n, double period, double gain,
+                                               std::vector<FirstOrderSection> sections, InputHold hold)
+    : name_(std::move(name)), mu_(mu), period_(period), gain_(gain), sections_(std::move(sections)), hold_(hold) {
   check_channels_period(n, period);
   const Eigen::Index m = static_cast<Eigen::Index>(sections_.size());
   decay_.resize(m);
@@ -131,16 +120,15 @@ SectionCascadeIntegral::SectionCascadeIntegral(std::string name, double mu, int 
       // Linear input over the period: g1 = T (1 - held)/x, g0 = T (held - e^{-x})/x; series
       // below x = 1e-2 (truncation < 1e-13 relative), where the differences cancel.
       if (x < 1e-2) {
-        gain_now_[i] =
-            period * (0.5 - x / 6.0 + x * x / 24.0 - x * x * x / 120.0 + x * x * x * x / 720.0);
-        gain_prev_[i] =
-            period * (0.5 - x / 3.0 + x * x / 8.0 - x * x * x / 30.0 + x * x * x * x / 144.0);
+        gain_now_[i] = period * (0.5 - x / 6.0 + x * x / 24.0 - x * x * x / 120.0 + x * x * x * x / 720.0);
+        gain_prev_[i] = period * (0.5 - x / 3.0 + x * x / 8.0 - x * x * x / 30.0 + x * x * x * x / 144.0);
       } else {
         gain_now_[i] = period * (1.0 - held) / x;
         gain_prev_[i] = period * (held - decay_[i]) / x;
       }
     }
   }
+  zero_rate_.setZero(n);
   state_.setZero(n, m);
   prev_input_.setZero(n, m);
   signal_.setZero(n);
@@ -208,8 +196,7 @@ std::unique_ptr<FractionalIntegral> OustaloupIntegral::clone() const {
   return std::make_unique<OustaloupIntegral>(*this);
 }
 
-RefinedOustaloupIntegral::RefinedOustaloupIntegral(const RefinedOustaloupSettings& settings, int n,
-                                                   double period)
+RefinedOustaloupIntegral::RefinedOustaloupIntegral(const RefinedOustaloupSettings& settings, int n, double period)
     : SectionCascadeIntegral("refined_oustaloup", settings.mu, n, period, refined_gain(settings),
                              refined_sections(settings), settings.hold) {}
 
@@ -219,8 +206,7 @@ std::unique_ptr<FractionalIntegral> RefinedOustaloupIntegral::clone() const {
 
 // ---------------------------------------------------------------- Grünwald–Letnikov
 
-GrunwaldLetnikovIntegral::GrunwaldLetnikovIntegral(const GrunwaldLetnikovSettings& settings, int n,
-                                                   double period)
+GrunwaldLetnikovIntegral::GrunwaldLetnikovIntegral(const GrunwaldLetnikovSettings& settings, int n, double period)
     : mu_(settings.mu), period_(period), memory_(settings.memory) {
   check_mu(settings.mu, "grunwald_letnikov.mu");
   check_channels_period(n, period);
@@ -230,9 +216,8 @@ GrunwaldLetnikovIntegral::GrunwaldLetnikovIntegral(const GrunwaldLetnikovSetting
   long capacity = 0;
   if (settings.memory == 0) {
     if (settings.max_samples < 1 || settings.max_samples > 100000000L)
-      throw std::invalid_argument(
-          "grunwald_letnikov.max_samples must be in [1, 1e8] with full memory, got " +
-          std::to_string(settings.max_samples));
+      throw std::invalid_argument("grunwald_letnikov.max_samples must be in [1, 1e8] with full memory, got " +
+                                  std::to_string(settings.max_samples));
     capacity = settings.max_samples;
   } else {
     capacity = static_cast<long>(settings.memory) + 1;
@@ -242,6 +227,7 @@ GrunwaldLetnikovIntegral::GrunwaldLetnikovIntegral(const GrunwaldLetnikovSetting
   weights_[0] = 1.0;
   for (long j = 1; j < capacity; ++j)
     weights_[j] = weights_[j - 1] * (1.0 - (1.0 - settings.mu) / static_cast<double>(j));
+  zero_rate_.setZero(n);
   history_.setZero(n, capacity);
   value_.setZero(n);
   derivative_.setZero(n);
@@ -279,17 +265,15 @@ std::unique_ptr<FractionalIntegral> GrunwaldLetnikovIntegral::clone() const {
 
 // ---------------------------------------------------------------- factory
 
-std::unique_ptr<FractionalIntegral> make_fractional_integral(const FractionalSettings& settings,
-                                                             int n, double period) {
+std::unique_ptr<FractionalIntegral> make_fractional_integral(const FractionalSettings& settings, int n, double period) {
   check_channels_period(n, period);
   InputHold hold = InputHold::first_order;
   if (settings.method != "grunwald_letnikov") {
     if (settings.hold == "zero_order")
       hold = InputHold::zero_order;
     else if (settings.hold != "first_order")
-      throw std::invalid_argument(
-          "fractional.hold must be \"first_order\" or \"zero_order\", got \"" + settings.hold +
-          "\"");
+      throw std::invalid_argument("fractional.hold must be \"first_order\" or \"zero_order\", got \"" + settings.hold +
+                                  "\"");
   }
   if (settings.method == "oustaloup") {
     OustaloupSettings s;
@@ -317,12 +301,11 @@ std::unique_ptr<FractionalIntegral> make_fractional_integral(const FractionalSet
     s.memory = settings.memory;
     if (settings.memory == 0) {
       if (!(settings.horizon > 0.0) || !std::isfinite(settings.horizon))
-        throw std::invalid_argument("fractional.horizon must be finite and > 0 s, got " +
-                                    num(settings.horizon));
-      const double samples = std::ceil(settings.horizon / period) + 2.0;  // t_0 and rounding
+        throw std::invalid_argument("fractional.horizon must be finite and > 0 s, got " + num(settings.horizon));
+      // t_0, rounding and the samples of the history before t = 0
+      const double samples = std::ceil((settings.horizon + settings.history) / period) + 2.0;
       if (samples > 1e8)
-        throw std::invalid_argument("fractional.horizon / T must be <= 1e8 samples, got " +
-                                    num(samples));
+        throw std::invalid_argument("fractional.horizon / T must be <= 1e8 samples, got " + num(samples));
       s.max_samples = static_cast<long>(samples);
     }
     return std::make_unique<GrunwaldLetnikovIntegral>(s, n, period);

@@ -123,18 +123,17 @@ double chatter_peak_to_peak(const Column& tau, Eigen::Index half, const std::vec
 
 void MetricsSettings::validate() const {
   require(std::isfinite(t_ss) && t_ss >= 0.0, "t_ss", "finite and >= 0 s", t_ss);
-  require(std::isfinite(recovery_window) && recovery_window > 0.0, "recovery_window",
-          "finite and > 0 s", recovery_window);
-  require(std::isfinite(chatter_window) && chatter_window > 0.0, "chatter_window",
-          "finite and > 0 s", chatter_window);
-  require(std::isfinite(settling_fraction) && settling_fraction > 0.0 && settling_fraction < 1.0,
-          "settling_fraction", "in (0, 1)", settling_fraction);
-  require(std::isfinite(settling_floor) && settling_floor > 0.0, "settling_floor",
-          "finite and > 0 rad", settling_floor);
-  require(std::isfinite(pre_impact_window) && pre_impact_window > 0.0, "pre_impact_window",
-          "finite and > 0 s", pre_impact_window);
-  require(std::isfinite(recovery_band_factor) && recovery_band_factor >= 1.0,
-          "recovery_band_factor", "finite and >= 1", recovery_band_factor);
+  require(std::isfinite(recovery_window) && recovery_window > 0.0, "recovery_window", "finite and > 0 s",
+          recovery_window);
+  require(std::isfinite(chatter_window) && chatter_window > 0.0, "chatter_window", "finite and > 0 s", chatter_window);
+  require(std::isfinite(settling_fraction) && settling_fraction > 0.0 && settling_fraction < 1.0, "settling_fraction",
+          "in (0, 1)", settling_fraction);
+  require(std::isfinite(settling_floor) && settling_floor > 0.0, "settling_floor", "finite and > 0 rad",
+          settling_floor);
+  require(std::isfinite(pre_impact_window) && pre_impact_window > 0.0, "pre_impact_window", "finite and > 0 s",
+          pre_impact_window);
+  require(std::isfinite(recovery_band_factor) && recovery_band_factor >= 1.0, "recovery_band_factor", "finite and >= 1",
+          recovery_band_factor);
   for (std::size_t i = 0; i < impact_times.size(); ++i) {
     const double t = impact_times[i];
     require(std::isfinite(t) && t >= 0.0, "impact_times", "finite and >= 0 s", t);
@@ -157,13 +156,9 @@ SignalView::SignalView(double period, const SampleMatrix& error, const SampleMat
       tau(torque.data(), torque.rows(), torque.cols()),
       effort_limits(nullptr, 0) {}
 
-SignalView::SignalView(double period, const double* error, const double* torque,
-                       Eigen::Index samples, Eigen::Index n, const double* limits,
-                       Eigen::Index n_limits)
-    : dt(period),
-      e(error, samples, n),
-      tau(torque, samples, n),
-      effort_limits(limits, limits ? n_limits : 0) {}
+SignalView::SignalView(double period, const double* error, const double* torque, Eigen::Index samples, Eigen::Index n,
+                       const double* limits, Eigen::Index n_limits)
+    : dt(period), e(error, samples, n), tau(torque, samples, n), effort_limits(limits, limits ? n_limits : 0) {}
 
 std::vector<JointMetrics> compute_metrics(const SignalView& s, const MetricsSettings& settings) {
   settings.validate();
@@ -243,8 +238,7 @@ std::vector<JointMetrics> compute_metrics(const SignalView& s, const MetricsSett
   }
   const bool has_excl_window = excl_length > grid.eps;
 
-  const Eigen::Index half =
-      static_cast<Eigen::Index>(std::llround(settings.chatter_window / (2.0 * dt)));
+  const Eigen::Index half = static_cast<Eigen::Index>(std::llround(settings.chatter_window / (2.0 * dt)));
 
   std::vector<JointMetrics> out(static_cast<std::size_t>(n));
   std::vector<char> recovering(static_cast<std::size_t>(N));
@@ -280,6 +274,7 @@ std::vector<JointMetrics> compute_metrics(const SignalView& s, const MetricsSett
       if (with_limits && a >= limit) saturated += 1.0;
     }
     r.saturated_time = saturated * dt;
+    if (with_limits) r.max_tau_ratio = r.max_abs_tau / s.effort_limits(j);
     r.chatter_pp = chatter_peak_to_peak(tau, half, chatter_mask);
 
     // Impacts: peak, recovery band, last excursion out of the band, recovery interval.
@@ -292,8 +287,7 @@ std::vector<JointMetrics> compute_metrics(const SignalView& s, const MetricsSett
       for (Eigen::Index k = grid.first_at_or_after(ti - settings.pre_impact_window); k < k0; ++k) {
         pre_level = std::max(pre_level, std::abs(e(k)));
       }
-      const double band =
-          settings.recovery_band_factor * std::max(pre_level, settings.settling_floor);
+      const double band = settings.recovery_band_factor * std::max(pre_level, settings.settling_floor);
       for (Eigen::Index k = k0; k < k1 && grid.in(k, ti, ti + settings.recovery_window); ++k) {
         r.impact_peak = std::max(r.impact_peak, std::abs(e(k)));
       }
@@ -312,8 +306,7 @@ std::vector<JointMetrics> compute_metrics(const SignalView& s, const MetricsSett
 
     // Settling time: the end of the last hold interval outside the band, recovery left out.
     const double abs_e0 = std::abs(e(0));
-    const double settle_band =
-        std::max(settings.settling_fraction * abs_e0, settings.settling_floor);
+    const double settle_band = std::max(settings.settling_fraction * abs_e0, settings.settling_floor);
     for (Eigen::Index k = N - 1; k >= 0; --k) {
       if (!recovering[static_cast<std::size_t>(k)] && std::abs(e(k)) > settle_band) {
         r.settling_time = grid.t(k) + dt;

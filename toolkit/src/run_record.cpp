@@ -75,6 +75,7 @@ nlohmann::json result_json(const RunResult& r) {
                    {"chatter_pp", num(m.chatter_pp)},
                    {"torque_tv", num(m.torque_tv)},
                    {"max_abs_tau", num(m.max_abs_tau)},
+                   {"max_tau_ratio", num(m.max_tau_ratio)},
                    {"saturated_time", num(m.saturated_time)},
                    {"impact_peak", num(m.impact_peak)},
                    {"recovery_time", num(m.recovery_time)},

@@ -20,6 +20,7 @@ void read_operators(const ConfigNode& node, double horizon, RbfIitsmcParams& p) 
   fa.refined_d = f.number("refined_d", Range::positive());
   fa.memory = static_cast<int>(f.integer("memory", 0, 100000000));
   fa.horizon = horizon;
+  fa.history = f.number("history", Range::closed(0.0, 100.0));
   const ConfigNode r = node.child("rbf");
   RbfLayout& rl = p.rbf;
   rl.nodes = static_cast<int>(r.integer("nodes", 1, 1000));

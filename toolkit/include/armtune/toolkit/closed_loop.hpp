@@ -45,9 +45,9 @@ struct RunOptions {
 // columns feed timeseries.csv.
 struct Trace {
   double dt = 0.0;
-  SampleMatrix e_full, tau_full;                 // ticks × n
-  std::vector<double> t;                         // decimated times, s
-  SampleMatrix q, dq, q_ref, e, tau, s;          // decimated, rows × n (s empty without surface)
+  SampleMatrix e_full, tau_full;         // ticks × n
+  std::vector<double> t;                 // decimated times, s
+  SampleMatrix q, dq, q_ref, e, tau, s;  // decimated, rows × n (s empty without surface)
   Eigen::Index rows = 0;
 };
 
@@ -61,11 +61,11 @@ const char* run_status_to_string(RunStatus status);
 
 struct RunResult {
   RunStatus status = RunStatus::ok;
-  std::string reason;         // why a run stopped early
-  double t_stop = 0.0;        // s, time reached
+  std::string reason;   // why a run stopped early
+  double t_stop = 0.0;  // s, time reached
   long ticks = 0;
-  double J = 0.0;             // the cost used for ranking (penalty when diverged)
-  CostBreakdown cost;         // the terms (of the part that ran)
+  double J = 0.0;                     // the cost used for ranking (penalty when diverged)
+  CostBreakdown cost;                 // the terms (of the part that ran)
   std::vector<JointMetrics> metrics;  // when recorded
   Trace trace;                        // when recorded
   bool ok() const { return status == RunStatus::ok; }
@@ -77,14 +77,17 @@ struct RunResult {
 // give each thread its own ClosedLoop.
 class ClosedLoop {
  public:
-  ClosedLoop(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario,
-             const PlantSettings& plant, const MetricsSettings& metrics, const CostSettings& cost);
+  ClosedLoop(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario, const PlantSettings& plant,
+             const MetricsSettings& metrics, const CostSettings& cost);
   RunResult run(const ControllerSpec& spec, const RunOptions& options);
   const Scenario& scenario() const { return scenario_; }
   const MetricsSettings& metrics_settings() const { return metrics_; }
   long ticks() const { return ticks_; }
 
  private:
+  bool out_of_bounds(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, const Eigen::VectorXd& rate_bound,
+                     RunResult& r) const;
+
   ArmModel nominal_, true_;
   Scenario scenario_;
   PlantSettings plant_settings_;

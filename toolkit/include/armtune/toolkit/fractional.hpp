@@ -32,8 +32,7 @@ class FractionalIntegral {
   virtual void reset() = 0;
   // One sample (see the file comment). u: input samples f(t_k) (n); du: f'(t_k) (n), used by
   // the filters for the exact derivative output (ignored by Grünwald–Letnikov).
-  virtual void step(const Eigen::Ref<const Eigen::VectorXd>& u,
-                    const Eigen::Ref<const Eigen::VectorXd>& du) = 0;
+  virtual void step(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& du) = 0;
   // ≈ D^{-mu} f (t_k) (n), unit of f times s^mu.
   virtual const Eigen::VectorXd& value() const = 0;
   // ≈ d/dt D^{-mu} f (t_k) (n), unit of f times s^(mu-1).
@@ -44,10 +43,17 @@ class FractionalIntegral {
   virtual double period() const = 0;  // T, s
   virtual double order() const = 0;   // mu
   virtual long samples() const = 0;   // step() calls since reset()
-  double time() const {
-    return samples() > 0 ? static_cast<double>(samples() - 1) * period() : 0.0;
-  }
+  double time() const { return samples() > 0 ? static_cast<double>(samples() - 1) * period() : 0.0; }
   virtual std::string name() const = 0;
+  // method.md §2.2.6: takes the input to have been constant at u0 (rate 0) at the `samples`
+  // sampling instants before the next step(), i.e. over a history of samples·T; then the first
+  // real sample continues from there. Call right after reset(). No allocation.
+  void start_with_history(const Eigen::Ref<const Eigen::VectorXd>& u0, long samples) {
+    for (long k = 0; k < samples; ++k) step(u0, zero_rate_);
+  }
+
+ protected:
+  Eigen::VectorXd zero_rate_;  // zeros (n), sized by the implementations' constructors
 };
 
 // One first-order section H(s) = c / (s + p) + d, realised as x' = -p x + u, y = c x + d u.
@@ -80,8 +86,7 @@ enum class InputHold { zero_order, first_order };
 class SectionCascadeIntegral : public FractionalIntegral {
  public:
   void reset() override;
-  void step(const Eigen::Ref<const Eigen::VectorXd>& u,
-            const Eigen::Ref<const Eigen::VectorXd>& du) override;
+  void step(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& du) override;
   const Eigen::VectorXd& value() const override { return value_; }
   const Eigen::VectorXd& derivative() const override { return derivative_; }
   int channels() const override { return static_cast<int>(value_.size()); }
@@ -108,11 +113,11 @@ class SectionCascadeIntegral : public FractionalIntegral {
   double gain_;
   std::vector<FirstOrderSection> sections_;
   InputHold hold_;
-  Eigen::VectorXd decay_;       // e^{-p_i T} (sections)
-  Eigen::VectorXd gain_prev_;   // g0_i: weight of the section input at t_{k-1}, s (sections)
-  Eigen::VectorXd gain_now_;    // g1_i: weight of the section input at t_k, s (sections)
-  Eigen::MatrixXd state_;       // x, column i = section i for all channels (n × sections)
-  Eigen::MatrixXd prev_input_;  // section inputs at t_{k-1} (n × sections)
+  Eigen::VectorXd decay_;                 // e^{-p_i T} (sections)
+  Eigen::VectorXd gain_prev_;             // g0_i: weight of the section input at t_{k-1}, s (sections)
+  Eigen::VectorXd gain_now_;              // g1_i: weight of the section input at t_k, s (sections)
+  Eigen::MatrixXd state_;                 // x, column i = section i for all channels (n × sections)
+  Eigen::MatrixXd prev_input_;            // section inputs at t_{k-1} (n × sections)
   Eigen::VectorXd signal_, signal_rate_;  // work: y_i and ẏ_i along the cascade (n)
   Eigen::VectorXd value_, derivative_;
   long samples_ = 0;
@@ -173,8 +178,8 @@ class RefinedOustaloupIntegral final : public SectionCascadeIntegral {
 // Settings of the Grünwald–Letnikov sum.
 struct GrunwaldLetnikovSettings {
   double mu = std::numeric_limits<double>::quiet_NaN();  // in (0, 1)
-  int memory = 0;        // 0 = full memory; L >= 1 = short memory of L past samples
-  long max_samples = 0;  // full memory only: buffer capacity (>= 1), e.g. horizon/T + 1
+  int memory = 0;                                        // 0 = full memory; L >= 1 = short memory of L past samples
+  long max_samples = 0;                                  // full memory only: buffer capacity (>= 1), e.g. horizon/T + 1
 };
 
 // Grünwald–Letnikov (SPEC §3(b), the reference method):
@@ -189,8 +194,7 @@ class GrunwaldLetnikovIntegral final : public FractionalIntegral {
  public:
   GrunwaldLetnikovIntegral(const GrunwaldLetnikovSettings& settings, int n, double period);
   void reset() override;
-  void step(const Eigen::Ref<const Eigen::VectorXd>& u,
-            const Eigen::Ref<const Eigen::VectorXd>& du) override;
+  void step(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& du) override;
   const Eigen::VectorXd& value() const override { return value_; }
   const Eigen::VectorXd& derivative() const override { return derivative_; }
   std::unique_ptr<FractionalIntegral> clone() const override;
@@ -217,15 +221,19 @@ class GrunwaldLetnikovIntegral final : public FractionalIntegral {
 // order mu, which is a parameter of the law (laws.hpp). Initial values mirror the config
 // defaults.
 struct FractionalApproximation {
-  std::string method = "oustaloup";  // "oustaloup" | "refined_oustaloup" | "grunwald_letnikov"
+  std::string method = "oustaloup";      // "oustaloup" | "refined_oustaloup" | "grunwald_letnikov"
   double omega_b = 1e-3, omega_h = 1e3;  // rad/s (filters)
   int order = 5;                         // N (filters)
   // filters: "first_order" | "zero_order" (method.md §2.2.4: the zero-order formula is the
   // paper's; first_order is our default, see InputHold).
   std::string hold = "first_order";
   double refined_b = 10.0, refined_d = 9.0;  // refined_oustaloup
-  int memory = 0;         // grunwald_letnikov: 0 = full, else L samples
-  double horizon = 20.0;  // s; grunwald_letnikov full memory sizes its buffer to horizon/T + 1
+  int memory = 0;                            // grunwald_letnikov: 0 = full, else L samples
+  double horizon = 20.0;                     // s; grunwald_letnikov full memory sizes its buffer to horizon/T + 1
+  // s: the input is taken as constant at its t = 0 value over [−history, 0) (method.md §2.2.6),
+  // so D^{−μ} and its derivative are bounded at t = 0; 0 = no history (the literal reading,
+  // whose derivative grows like t^{−μ} at the start).
+  double history = 0.0;
 };
 
 // The approximation plus the order mu: what make_fractional_integral builds from.
@@ -235,7 +243,6 @@ struct FractionalSettings : FractionalApproximation {
 
 // The integral selected by settings.method for n channels and sample period T (s). Throws
 // std::invalid_argument on an unknown method or any out-of-range field (named in the message).
-std::unique_ptr<FractionalIntegral> make_fractional_integral(const FractionalSettings& settings,
-                                                             int n, double period);
+std::unique_ptr<FractionalIntegral> make_fractional_integral(const FractionalSettings& settings, int n, double period);
 
 }  // namespace armtune

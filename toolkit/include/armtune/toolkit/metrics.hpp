@@ -13,9 +13,8 @@
 // A quantity whose window holds no sample is 0, never NaN. Signals must be finite (checked).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace armtune {
 
@@ -26,16 +25,16 @@ inline constexpr double kSampleTimeTolerance = 1e-6;
 // (SPEC §5: t_ss = 2 s, chattering window 20 ms, recovery window 0.5 s, band 2 % of |e(0)|);
 // the config loader fills every field. All times are s from the start of the run.
 struct MetricsSettings {
-  double t_ss = 2.0;                 // s, start of the steady-state window [t_ss, T), >= 0
-  double recovery_window = 0.5;      // s after each impact left out of mae_ss_excl and
-                                     // chatter_pp, and the window of impact_peak, > 0
-  double chatter_window = 0.02;      // s, full width of the centred moving average, > 0
-  double settling_fraction = 0.02;   // settling band as a fraction of |e_i(0)|, in (0, 1)
-  double settling_floor = 1e-4;      // rad, absolute minimum of the settling and recovery bands,
-                                     // > 0
-  double pre_impact_window = 0.5;    // s before an impact whose max |e| defines its band, > 0
-  double recovery_band_factor = 1.0; // recovery band = factor · pre-impact level, >= 1
-  std::vector<double> impact_times;  // s, impact instants, finite, >= 0, strictly increasing
+  double t_ss = 2.0;                  // s, start of the steady-state window [t_ss, T), >= 0
+  double recovery_window = 0.5;       // s after each impact left out of mae_ss_excl and
+                                      // chatter_pp, and the window of impact_peak, > 0
+  double chatter_window = 0.02;       // s, full width of the centred moving average, > 0
+  double settling_fraction = 0.02;    // settling band as a fraction of |e_i(0)|, in (0, 1)
+  double settling_floor = 1e-4;       // rad, absolute minimum of the settling and recovery bands,
+                                      // > 0
+  double pre_impact_window = 0.5;     // s before an impact whose max |e| defines its band, > 0
+  double recovery_band_factor = 1.0;  // recovery band = factor · pre-impact level, >= 1
+  std::vector<double> impact_times;   // s, impact instants, finite, >= 0, strictly increasing
 
   // Throws std::invalid_argument naming the field and its allowed range.
   void validate() const;
@@ -43,30 +42,31 @@ struct MetricsSettings {
 
 // Per-joint metrics (SPEC §5). Units: e in rad, τ in N·m, times in s.
 struct JointMetrics {
-  double mae_ss = 0.0;         // rad, (1/(T − t_ss)) ∫_{t_ss}^{T} |e| dt (held signal); 0 if T <= t_ss
-  double mae_ss_excl = 0.0;    // rad, the same mean over [t_ss, T) minus ∪_i [t_i, t_i +
-                               // recovery_window); 0 if that set has zero length
-  double max_abs_e = 0.0;      // rad, max |e| over all samples
-  double max_abs_e_ss = 0.0;   // rad, max |e| over the samples in [t_ss, T)
-  double rms_e = 0.0;          // rad, sqrt(mean e²) over all samples
-  double chatter_pp = 0.0;     // N·m, max − min of r = τ − MA(τ) over the samples k in
-                               // [t_ss, T) outside every [t_i − chatter_window/2, t_i +
-                               // recovery_window) whose window fits in the run (h <= k <=
-                               // N−1−h). MA(k): mean of samples k−h … k+h, h = round(
-                               // chatter_window/(2 dt)). Ends: not truncated but left out (the
-                               // last h samples, 10 ms by default): a one-sided mean lags a
-                               // sloped τ and a shrunk one does not remove a fast oscillation,
-                               // both would show as chattering. The exclusion starts half a
-                               // window before an impact, where the centred mean sees the step.
-  double torque_tv = 0.0;      // N·m, Σ_{k>=1} |τ(k) − τ(k−1)| (SPEC §6 J_tv term)
-  double max_abs_tau = 0.0;    // N·m, max |τ| over all samples
-  double saturated_time = 0.0; // s, dt · #{k : |τ(k)| >= limit·(1 − 1e-9)}; 0 without limits
-  double impact_peak = 0.0;    // rad, max over impacts of max |e| over the samples in
-                               // [t_i, min(t_i + recovery_window, t_{i+1})); 0 without impacts
-  double recovery_time = 0.0;  // s, max over impacts of the recovery time (below); 0 without
-                               // impacts
-  double settling_time = 0.0;  // s, see below
-  double overshoot = 0.0;      // fraction of |e(0)|, see below
+  double mae_ss = 0.0;          // rad, (1/(T − t_ss)) ∫_{t_ss}^{T} |e| dt (held signal); 0 if T <= t_ss
+  double mae_ss_excl = 0.0;     // rad, the same mean over [t_ss, T) minus ∪_i [t_i, t_i +
+                                // recovery_window); 0 if that set has zero length
+  double max_abs_e = 0.0;       // rad, max |e| over all samples
+  double max_abs_e_ss = 0.0;    // rad, max |e| over the samples in [t_ss, T)
+  double rms_e = 0.0;           // rad, sqrt(mean e²) over all samples
+  double chatter_pp = 0.0;      // N·m, max − min of r = τ − MA(τ) over the samples k in
+                                // [t_ss, T) outside every [t_i − chatter_window/2, t_i +
+                                // recovery_window) whose window fits in the run (h <= k <=
+                                // N−1−h). MA(k): mean of samples k−h … k+h, h = round(
+                                // chatter_window/(2 dt)). Ends: not truncated but left out (the
+                                // last h samples, 10 ms by default): a one-sided mean lags a
+                                // sloped τ and a shrunk one does not remove a fast oscillation,
+                                // both would show as chattering. The exclusion starts half a
+                                // window before an impact, where the centred mean sees the step.
+  double torque_tv = 0.0;       // N·m, Σ_{k>=1} |τ(k) − τ(k−1)| (SPEC §6 J_tv term)
+  double max_abs_tau = 0.0;     // N·m, max |τ| over all samples
+  double max_tau_ratio = 0.0;   // max |τ| / effort limit (> 1: the command exceeds the limit); 0 without limits
+  double saturated_time = 0.0;  // s, dt · #{k : |τ(k)| >= limit·(1 − 1e-9)}; 0 without limits
+  double impact_peak = 0.0;     // rad, max over impacts of max |e| over the samples in
+                                // [t_i, min(t_i + recovery_window, t_{i+1})); 0 without impacts
+  double recovery_time = 0.0;   // s, max over impacts of the recovery time (below); 0 without
+                                // impacts
+  double settling_time = 0.0;   // s, see below
+  double overshoot = 0.0;       // fraction of |e(0)|, see below
 };
 
 // Definitions where SPEC §5 is silent (ours):
@@ -100,12 +100,11 @@ struct SignalView {
   Eigen::Map<const Eigen::VectorXd> effort_limits;  // N·m, n (> 0, +inf allowed) or empty
 
   // e, tau: N × n row-major; effort_limits: n values or empty (no saturation time).
-  SignalView(double dt, const SampleMatrix& e, const SampleMatrix& tau,
-             const Eigen::VectorXd& effort_limits);
+  SignalView(double dt, const SampleMatrix& e, const SampleMatrix& tau, const Eigen::VectorXd& effort_limits);
   SignalView(double dt, const SampleMatrix& e, const SampleMatrix& tau);
   // Raw row-major buffers of samples × n doubles; limits: n_limits (n or 0) doubles or nullptr.
-  SignalView(double dt, const double* e, const double* tau, Eigen::Index samples, Eigen::Index n,
-             const double* limits, Eigen::Index n_limits);
+  SignalView(double dt, const double* e, const double* tau, Eigen::Index samples, Eigen::Index n, const double* limits,
+             Eigen::Index n_limits);
 };
 
 // The metrics of each joint (n entries). Throws std::invalid_argument on bad settings, dt <= 0,
