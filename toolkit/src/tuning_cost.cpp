@@ -1,13 +1,48 @@
 #include "armtune/toolkit/tuning_cost.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include "armtune/config/enum_names.hpp"
 
 namespace armtune {
 
+namespace {
+constexpr EnumName<EnsembleAggregate> kAggregates[] = {{EnsembleAggregate::mean, "mean"},
+                                                       {EnsembleAggregate::max, "max"}};
+}  // namespace
+
+const char* aggregate_to_string(EnsembleAggregate a) { return enum_to_string(kAggregates, a); }
+bool string_to_aggregate(const std::string& name, EnsembleAggregate* a) { return string_to_enum(kAggregates, name, a); }
+std::vector<std::string> aggregate_names() { return enum_names(kAggregates); }
+
+double aggregate_costs(const std::vector<double>& costs, EnsembleAggregate aggregate) {
+  if (costs.empty()) throw std::invalid_argument("aggregate_costs: no members");
+  if (aggregate == EnsembleAggregate::max) return *std::max_element(costs.begin(), costs.end());
+  double sum = 0.0;
+  for (double J : costs) sum += J;
+  return sum / static_cast<double>(costs.size());
+}
+
 TuningCost::TuningCost(const Experiment& experiment, ParameterSpace space, std::size_t workers)
-    : experiment_(experiment), space_(std::move(space)), base_(experiment.controllers.at(space_.law())) {
+    : TuningCost(experiment, {&experiment}, EnsembleAggregate::mean, std::move(space), workers) {}
+
+TuningCost::TuningCost(const Experiment& experiment, std::vector<const Experiment*> members,
+                       EnsembleAggregate aggregate, ParameterSpace space, std::size_t workers)
+    : members_(std::move(members)),
+      aggregate_(aggregate),
+      space_(std::move(space)),
+      base_(experiment.controllers.at(space_.law())) {
   if (workers == 0) throw std::invalid_argument("TuningCost: workers must be >= 1");
-  for (std::size_t w = 0; w < workers; ++w) loops_.push_back(std::make_unique<ClosedLoop>(experiment.make_loop()));
+  if (members_.empty()) throw std::invalid_argument("TuningCost: an ensemble needs at least one member");
+  for (const Experiment* m : members_)
+    if (m->nominal.dof() != experiment.nominal.dof())
+      throw std::invalid_argument("TuningCost: every member needs the experiment's number of joints");
+  loops_.resize(workers);
+  for (auto& per_worker : loops_)
+    for (const Experiment* m : members_) per_worker.push_back(std::make_unique<ClosedLoop>(m->make_loop()));
 }
 
 ControllerSpec TuningCost::spec_at(const double* x) const {
@@ -16,24 +51,66 @@ ControllerSpec TuningCost::spec_at(const double* x) const {
   return spec;
 }
 
-Evaluation TuningCost::evaluate(const double* x, double bound, std::size_t worker) const {
-  if (worker >= loops_.size()) throw std::out_of_range("TuningCost::evaluate: worker index out of range");
+RunResult TuningCost::run_member(std::size_t member, std::size_t worker, const ControllerSpec& spec,
+                                 double bound) const {
   RunOptions options;
   options.bound = bound;
-  const RunResult r = loops_[worker]->run(spec_at(x), options);
+  ClosedLoop& loop = *loops_[worker][member];
+  RunResult r = loop.run(spec, options);
   ticks_simulated_ += r.ticks;
-  ticks_full_ += loops_[worker]->ticks();
-  ++evaluations_;
+  ticks_full_ += loop.ticks();
   if (r.diverged()) ++diverged_;
-  if (r.truncated()) ++truncated_;
-  return Evaluation{r.J, r.truncated()};
+  return r;
+}
+
+// method.md §6.6. Members run in order; every member's J is >= 0, so after members 0..k the
+// aggregate is at least (Σ_{j<=k} J_j)/K (mean) or max_{j<=k} J_j (max). Member k may stop once its
+// own lower bound passes bound (max, and a single member) or K·bound − Σ_{j<k} J_j (mean of K > 1,
+// widened by a relative 1e-12 so that the rounding of that difference can never prune an
+// aggregate <= bound). A stopped member proves the aggregate > bound, so the evaluation stops.
+Evaluation TuningCost::evaluate(const double* x, double bound, std::size_t worker) const {
+  if (worker >= loops_.size()) throw std::out_of_range("TuningCost::evaluate: worker index out of range");
+  const ControllerSpec spec = spec_at(x);
+  const std::size_t K = members_.size();
+  const double k_members = static_cast<double>(K);
+  const bool mean = aggregate_ == EnsembleAggregate::mean;
+  double sum = 0.0, worst = 0.0;
+  ++evaluations_;
+  for (std::size_t k = 0; k < K; ++k) {
+    double member_bound = bound;
+    if (mean && K > 1 && std::isfinite(bound)) {
+      member_bound = k_members * bound - sum;
+      member_bound += 1e-12 * (std::abs(member_bound) + k_members * std::abs(bound) + sum);
+    }
+    const RunResult r = run_member(k, worker, spec, member_bound);
+    sum += r.J;
+    worst = std::max(worst, r.J);
+    const double lower = mean ? sum / k_members : worst;
+    if (r.truncated() || (k + 1 < K && lower > bound)) {
+      ++truncated_;
+      return Evaluation{std::max(lower, std::nextafter(bound, std::numeric_limits<double>::infinity())), true};
+    }
+  }
+  return Evaluation{mean ? sum / k_members : worst, false};
 }
 
 RunResult TuningCost::evaluate_detailed(const double* x) const {
   RunOptions options;
   options.record = true;
-  options.decimation = experiment_.decimation;
-  return loops_.front()->run(spec_at(x), options);
+  options.decimation = members_.front()->decimation;
+  return loops_.front().front()->run(spec_at(x), options);
+}
+
+std::vector<RunResult> TuningCost::evaluate_members(const double* x) const {
+  const ControllerSpec spec = spec_at(x);
+  std::vector<RunResult> out;
+  for (std::size_t k = 0; k < members_.size(); ++k) {
+    RunOptions options;
+    options.record = true;
+    options.decimation = members_[k]->decimation;
+    out.push_back(loops_.front()[k]->run(spec, options));
+  }
+  return out;
 }
 
 }  // namespace armtune
