@@ -70,15 +70,18 @@ std::string table(const std::vector<SchemeResult>& res, int n, bool markdown, bo
       std::snprintf(buf, sizeof(buf), markdown ? " %.3e |" : " %11.3e", v);
       os << buf;
     }
-    if (s.r.status != "ok") os << (markdown ? " " : "  ") << "(" << s.r.status << ": " << s.r.reason << ")";
+    if (s.r.status != RunStatus::ok)
+      os << (markdown ? " " : "  ") << "(" << run_status_to_string(s.r.status) << ": " << s.r.reason << ")";
     os << "\n";
   }
   return os.str();
 }
 
 int run_compare(const CompareOptions& o) {
-  std::vector<Scheme> schemes = {{"itsmc", "itsmc", ""}, {"st-itsmc", "st-itsmc", ""}, {"rbf-iitsmc", "rbf-iitsmc", ""}};
-  if (!o.x.params.empty()) schemes.push_back({"tuned", "rbf-iitsmc", o.x.params});
+  std::vector<Scheme> schemes;
+  for (Law law : {Law::itsmc, Law::st_itsmc, Law::rbf_iitsmc})
+    schemes.push_back({law_to_string(law), law_to_string(law), ""});
+  if (!o.x.params.empty()) schemes.push_back({"tuned", law_to_string(Law::rbf_iitsmc), o.x.params});
   // Load (and validate) every scheme's experiment before anything runs or is written.
   std::vector<SchemeResult> res;
   for (const Scheme& s : schemes) {
@@ -92,7 +95,8 @@ int run_compare(const CompareOptions& o) {
     throw ConfigError("--threads = " + std::to_string(o.threads) + ": must be in [0, " + std::to_string(kMaxThreads) +
                       "] (0 = every core)");
   ParallelRunner runner(resolve_threads(static_cast<std::size_t>(o.threads), res.size()));
-  Progress all("compare " + std::to_string(res.size()) + " schemes on the " + res.front().x.plant.kind + " plant");
+  Progress all("compare " + std::to_string(res.size()) + " schemes on the " +
+               std::string(plant_kind_to_string(res.front().x.plant.kind)) + " plant");
   std::size_t finished = 0;
   std::mutex mutex;
   runner.run(res.size(), [&](std::size_t i, std::size_t) {
@@ -130,8 +134,8 @@ int run_compare(const CompareOptions& o) {
                          "\n## Chattering amplitude (peak-to-peak), N m\n\n" + table(res, n, true, true);
   write_file_atomic(o.out + "/compare.md", md);
 
-  std::printf("Steady-state MAE per joint, rad (paper Table 3), %s plant\n%s\n", res.front().x.plant.kind.c_str(),
-              table(res, n, false, false).c_str());
+  std::printf("Steady-state MAE per joint, rad (paper Table 3), %s plant\n%s\n",
+              plant_kind_to_string(res.front().x.plant.kind), table(res, n, false, false).c_str());
   std::printf("Chattering amplitude (peak-to-peak of tau minus its moving average), N m\n%s\n",
               table(res, n, false, true).c_str());
   std::printf("Markdown:\n\n%s\n", md.c_str());
@@ -147,7 +151,7 @@ int run_compare(const CompareOptions& o) {
     std::printf("figure %s\n", plot_mae_bars(o.out).c_str());
   }
   for (const auto& s : res)
-    if (s.r.status != "ok") return 1;
+    if (s.r.status != RunStatus::ok) return 1;
   return 0;
 }
 

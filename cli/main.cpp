@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "armtune/config/config.hpp"
+#include "armtune/plants/plant.hpp"
 #include "armtune/version.hpp"
 #include "commands.hpp"
 
@@ -13,8 +14,8 @@ void add_set_option(CLI::App* sub, std::vector<std::string>& sets) {
 }
 
 void add_plant_option(CLI::App* sub, std::string& plant) {
-  sub->add_option("--plant", plant, "Plant: analytic | ode (default: the config's plant.kind)")
-      ->check(CLI::IsMember({"analytic", "ode"}));
+  sub->add_option("--plant", plant, "Plant: " + join(plant_kind_names(), " | ") + " (default: the config's plant.kind)")
+      ->check(CLI::IsMember(plant_kind_names()));
 }
 
 void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller) {

@@ -27,7 +27,7 @@ std::string joint_data(const BoundarySweep& sw, const std::vector<SweepCurveFit>
   os.precision(10);
   os << "$pts" << j << " << EOD\n";
   for (const auto& p : sw.points)
-    if (p.status == "ok" && static_cast<int>(p.metrics.size()) > j)
+    if (p.status == RunStatus::ok && static_cast<int>(p.metrics.size()) > j)
       os << p.value[j] << " " << p.metrics[j].mae_ss << " " << p.metrics[j].chatter_pp << "\n";
   os << "EOD\n";
   const double lo = sw.points.front().value[j], hi = sw.points.back().value[j];
@@ -58,7 +58,7 @@ std::string joint_data(const BoundarySweep& sw, const std::vector<SweepCurveFit>
 std::string tick_format(const BoundarySweep& sw, int j, bool chatter) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, big = 0.0;
   for (const auto& p : sw.points)
-    if (p.status == "ok" && static_cast<int>(p.metrics.size()) > j) {
+    if (p.status == RunStatus::ok && static_cast<int>(p.metrics.size()) > j) {
       const double v = chatter ? p.metrics[j].chatter_pp : p.metrics[j].mae_ss;
       lo = std::min(lo, v), hi = std::max(hi, v), big = std::max(big, std::fabs(v));
     }

@@ -14,10 +14,7 @@ using namespace armtune;
 namespace {
 
 enum class Edge { clamp, reflect };
-const EnumTable<Edge>& edge_names() {
-  static const EnumTable<Edge> table{{Edge::clamp, "clamp"}, {Edge::reflect, "reflect"}};
-  return table;
-}
+constexpr EnumName<Edge> kEdges[] = {{Edge::clamp, "clamp"}, {Edge::reflect, "reflect"}};
 
 struct Common {
   std::size_t size = 5;
@@ -50,7 +47,7 @@ const FieldTable<Toy>& toy_fields() {
     FieldTable<Toy> table("toy",
                           {number_field("lo", &Toy::lo, Range::open(0, 1), "lower"),
                            number_field("hi", &Toy::hi, Range::open_closed(0, 1), "upper"),
-                           enum_field("edge", &Toy::edge, edge_names(), "edge rule"),
+                           enum_field("edge", &Toy::edge, kEdges, "edge rule"),
                            integer_field("cap", &Toy::cap, 1, 1000, "cap")
                                .absent_means(FieldValue(std::uint64_t{std::numeric_limits<std::size_t>::max()})),
                            integer_field("seed", &Toy::seed, 0, 99, "seed").optional().record_as("seed_base"),
@@ -190,12 +187,12 @@ TEST(ConfigFields, StringListsAndEnumTables) {
   EXPECT_EQ(split_list(" a, b ,,c "), (std::vector<std::string>{"a", "b", "c"}));
 
   Edge e = Edge::clamp;
-  EXPECT_TRUE(edge_names().from_string("reflect", &e));
+  EXPECT_TRUE(string_to_enum(kEdges, "reflect", &e));
   EXPECT_EQ(e, Edge::reflect);
-  EXPECT_FALSE(edge_names().from_string("wrap", &e));
+  EXPECT_FALSE(string_to_enum(kEdges, "wrap", &e));
   EXPECT_EQ(e, Edge::reflect);
-  EXPECT_STREQ(edge_names().to_string(Edge::clamp), "clamp");
-  EXPECT_EQ(edge_names().names(), (std::vector<std::string>{"clamp", "reflect"}));
+  EXPECT_STREQ(enum_to_string(kEdges, Edge::clamp), "clamp");
+  EXPECT_EQ(enum_names(kEdges), (std::vector<std::string>{"clamp", "reflect"}));
   EXPECT_EQ(format_toml_float(2.0), "2.0");
   EXPECT_EQ(format_toml_float(0.1), "0.10000000000000001");
   EXPECT_EQ(format_toml_float(1e300), "1.0000000000000001e+300");

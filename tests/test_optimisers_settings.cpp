@@ -75,7 +75,8 @@ TEST(OptimiserSettings, AspsoBadValuesNameTheField) {
   EXPECT_FALSE(string_to_bound_handling("wrap", &h));
   EXPECT_TRUE(string_to_bound_handling("reflect", &h));
   EXPECT_EQ(h, BoundHandling::reflect);
-  EXPECT_STREQ(to_string(BoundHandling::clamp), "clamp");
+  EXPECT_STREQ(bound_handling_to_string(BoundHandling::clamp), "clamp");
+  EXPECT_EQ(bound_handling_names(), (std::vector<std::string>{"clamp", "reflect"}));
 }
 
 TEST(OptimiserSettings, PsoNloptAndStopBadValuesNameTheField) {

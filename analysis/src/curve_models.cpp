@@ -5,25 +5,26 @@
 #include <stdexcept>
 
 #include "armtune/analysis/curve_fit.hpp"
+#include "armtune/config/enum_names.hpp"
 #include "armtune/config/fields.hpp"
 
 namespace armtune {
 
-const EnumTable<CurveModel>& curve_model_names() {
-  static const EnumTable<CurveModel> table{
-      {CurveModel::power, "power"}, {CurveModel::loglinear, "loglinear"}, {CurveModel::powerlaw, "powerlaw"}};
-  return table;
-}
+namespace {
+constexpr EnumName<CurveModel> kCurveModels[] = {
+    {CurveModel::power, "power"}, {CurveModel::loglinear, "loglinear"}, {CurveModel::powerlaw, "powerlaw"}};
+}  // namespace
+
+std::vector<std::string> curve_model_names() { return enum_names(kCurveModels); }
 
 CurveModel curve_model_from_name(const std::string& name) {
   CurveModel m = CurveModel::power;
-  if (!curve_model_names().from_string(name, &m))
-    throw std::invalid_argument("curve model: unknown name '" + name +
-                                "' (allowed: " + join(curve_model_names().names()) + ")");
+  if (!string_to_enum(kCurveModels, name, &m))
+    throw std::invalid_argument("curve model: unknown name '" + name + "' (allowed: " + join(curve_model_names()) + ")");
   return m;
 }
 
-std::string curve_model_name(CurveModel model) { return curve_model_names().to_string(model); }
+std::string curve_model_name(CurveModel model) { return enum_to_string(kCurveModels, model); }
 
 const std::vector<std::string>& robust_loss_names() {
   static const std::vector<std::string> names = {"none", "huber", "cauchy"};
@@ -34,7 +35,7 @@ const FieldTable<FitSettings>& fit_fields() {
   using F = FitSettings;
   static const FieldTable<F> table(
       "fit",
-      {choice_field("model", &F::model, curve_model_names().names(), "power | loglinear | powerlaw (curve_fit.hpp)"),
+      {choice_field("model", &F::model, curve_model_names(), "power | loglinear | powerlaw (curve_fit.hpp)"),
        choice_field("loss", &F::loss, robust_loss_names(), "robust loss of the residuals"),
        number_field("loss_scale", &F::loss_scale, Range::positive(), "residual size where the loss bends, units of y"),
        number_field("exponent_min", &F::exponent_min, Range::any(), "lower bound on the exponent c"),

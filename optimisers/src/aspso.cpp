@@ -1,18 +1,18 @@
 #include "armtune/optimisers/aspso.hpp"
 
+#include "armtune/config/enum_names.hpp"
 #include "armtune/optimisers/swarm_core.hpp"
 
 namespace armtune {
 
-const EnumTable<SwarmState>& swarm_state_names() {
-  static const EnumTable<SwarmState> table{{SwarmState::exploration, "exploration"},
-                                           {SwarmState::exploitation, "exploitation"},
-                                           {SwarmState::convergence, "convergence"},
-                                           {SwarmState::stagnation, "stagnation"}};
-  return table;
-}
+namespace {
+constexpr EnumName<SwarmState> kSwarmStates[] = {{SwarmState::exploration, "exploration"},
+                                                 {SwarmState::exploitation, "exploitation"},
+                                                 {SwarmState::convergence, "convergence"},
+                                                 {SwarmState::stagnation, "stagnation"}};
+}  // namespace
 
-const char* to_string(SwarmState state) { return swarm_state_names().to_string(state); }
+const char* to_string(SwarmState state) { return enum_to_string(kSwarmStates, state); }
 
 SwarmState aspso_state(double d_hat, std::size_t stall_count, const AspsoSettings& settings) {
   if (d_hat > settings.theta_hi) return SwarmState::exploration;

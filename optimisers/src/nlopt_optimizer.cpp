@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "armtune/config/enum_table.hpp"
+#include "armtune/config/enum_names.hpp"
 #include "armtune/config/format.hpp"
 #include "armtune/optimisers/swarm_core.hpp"
 
@@ -25,19 +25,16 @@ std::mutex& nlopt_rng_mutex() {
 }
 
 // The one table of NLopt algorithm names (optimizer_names() lists them with "nlopt:").
-const EnumTable<nlopt::algorithm>& algorithms() {
-  static const EnumTable<nlopt::algorithm> table{{nlopt::GN_DIRECT_L, "GN_DIRECT_L"},
-                                                 {nlopt::GN_CRS2_LM, "GN_CRS2_LM"},
-                                                 {nlopt::GN_ISRES, "GN_ISRES"},
-                                                 {nlopt::GN_ESCH, "GN_ESCH"},
-                                                 {nlopt::GN_MLSL_LDS, "GN_MLSL_LDS"}};
-  return table;
-}
+constexpr EnumName<nlopt::algorithm> kAlgorithms[] = {{nlopt::GN_DIRECT_L, "GN_DIRECT_L"},
+                                                      {nlopt::GN_CRS2_LM, "GN_CRS2_LM"},
+                                                      {nlopt::GN_ISRES, "GN_ISRES"},
+                                                      {nlopt::GN_ESCH, "GN_ESCH"},
+                                                      {nlopt::GN_MLSL_LDS, "GN_MLSL_LDS"}};
 
 nlopt::algorithm parse_algorithm(const std::string& name) {
   nlopt::algorithm a = nlopt::GN_DIRECT_L;
-  if (!algorithms().from_string(name, &a))
-    throw std::invalid_argument("unknown NLopt algorithm \"" + name + "\" (allowed: " + join(algorithms().names()) +
+  if (!string_to_enum(kAlgorithms, name, &a))
+    throw std::invalid_argument("unknown NLopt algorithm \"" + name + "\" (allowed: " + join(enum_names(kAlgorithms)) +
                                 ")");
   return a;
 }
@@ -137,7 +134,7 @@ const char* reason_of(nlopt::result r) {
 
 }  // namespace
 
-std::vector<std::string> nlopt_algorithm_names() { return algorithms().names(); }
+std::vector<std::string> nlopt_algorithm_names() { return enum_names(kAlgorithms); }
 
 NloptOptimizer::NloptOptimizer(const std::string& algorithm, const NloptSettings& settings)
     : algorithm_(algorithm), settings_(settings) {

@@ -16,12 +16,15 @@ constexpr long kMaxSwarm = 100000;     // particles
 constexpr long kMaxCount = 100000000;  // evaluations, iterations, records
 
 // The fields both swarms share; ASPSO needs min_swarm = 4 (DE/rand/1 takes three others).
+constexpr EnumName<BoundHandling> kBoundHandling[] = {{BoundHandling::clamp, "clamp"},
+                                                      {BoundHandling::reflect, "reflect"}};
+
 FieldTable<SwarmSettings> swarm_fields(long min_swarm, const std::string& name) {
   return FieldTable<SwarmSettings>(
       name, {integer_field("swarm_size", &SwarmSettings::swarm_size, min_swarm, kMaxSwarm, "N, particles"),
              number_field("velocity_clamp", &SwarmSettings::velocity_clamp, Range::open_closed(0.0, 1.0),
                           "|v_d| <= this, normalised units"),
-             enum_field("bound_handling", &SwarmSettings::bound_handling, bound_handling_names(),
+             enum_field("bound_handling", &SwarmSettings::bound_handling, kBoundHandling,
                         "clamp: to the face, velocity zeroed; reflect: mirrored, velocity negated"),
              flag_field("early_termination", &SwarmSettings::early_termination,
                         "pass each particle's pbest cost as its evaluation bound (exact, method.md §6)")
@@ -30,16 +33,13 @@ FieldTable<SwarmSettings> swarm_fields(long min_swarm, const std::string& name) 
 
 }  // namespace
 
-const EnumTable<BoundHandling>& bound_handling_names() {
-  static const EnumTable<BoundHandling> table{{BoundHandling::clamp, "clamp"}, {BoundHandling::reflect, "reflect"}};
-  return table;
-}
-
-const char* to_string(BoundHandling handling) { return bound_handling_names().to_string(handling); }
+const char* bound_handling_to_string(BoundHandling handling) { return enum_to_string(kBoundHandling, handling); }
 
 bool string_to_bound_handling(const std::string& text, BoundHandling* handling) {
-  return bound_handling_names().from_string(text, handling);
+  return string_to_enum(kBoundHandling, text, handling);
 }
+
+std::vector<std::string> bound_handling_names() { return enum_names(kBoundHandling); }
 
 const FieldTable<AspsoSettings>& aspso_fields() {
   static const FieldTable<AspsoSettings> table = [] {

@@ -8,7 +8,7 @@ namespace armtune {
 
 TuningConfig read_tuning(const ConfigNode& node, int n) {
   TuningConfig t;
-  t.law = node.string("law", controller_laws());
+  string_to_law(node.string("law", law_names()), &t.law);
   t.optimizer = node.string("optimizer", optimizer_names());
   stop_fields().read(node, t.stop);
   t.threads = static_cast<std::size_t>(node.integer("threads", 0, static_cast<long>(kMaxThreads)));

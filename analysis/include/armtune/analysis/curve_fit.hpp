@@ -21,8 +21,6 @@
 #include <string>
 #include <vector>
 
-#include "armtune/config/enum_table.hpp"
-
 namespace armtune {
 
 template <class S>
@@ -30,8 +28,8 @@ class FieldTable;
 
 enum class CurveModel { power, loglinear, powerlaw };
 
-// The one string table of the models: "power" | "loglinear" | "powerlaw".
-const EnumTable<CurveModel>& curve_model_names();
+// The models' one string table (curve_models.cpp): "power" | "loglinear" | "powerlaw".
+std::vector<std::string> curve_model_names();
 // A name of the table; anything else throws std::invalid_argument listing them.
 CurveModel curve_model_from_name(const std::string& name);
 std::string curve_model_name(CurveModel model);

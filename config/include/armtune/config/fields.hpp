@@ -22,7 +22,7 @@
 #include <variant>
 #include <vector>
 
-#include "armtune/config/enum_table.hpp"
+#include "armtune/config/enum_names.hpp"
 #include "armtune/config/format.hpp"
 #include "armtune/config/node.hpp"
 #include "armtune/config/range.hpp"
@@ -304,22 +304,23 @@ Field<S> choice_field(const std::string& key, std::string S::*member, std::vecto
       [member](S& s, const FieldValue& v) { s.*member = std::get<std::string>(v); });
 }
 
-// One of the names of an enum's table, kept as the enum; recorded by name. `table` is the enum's
-// one table (a static: the field refers to it).
-template <class S, class E>
-Field<S> enum_field(const std::string& key, E S::*member, const EnumTable<E>& table, std::string note) {
-  const std::string allowed = "one of " + join(table.names());
+// One of the names of an enum's table (enum_names.hpp), kept as the enum; recorded by name.
+// `table` is the enum's one table, an array of static storage: the field refers to it.
+template <class S, class E, std::size_t N>
+Field<S> enum_field(const std::string& key, E S::*member, const EnumName<E> (&table)[N], std::string note) {
+  const std::vector<std::string> names = enum_names(table);
+  const std::string allowed = "one of " + join(names);
   return Field<S>(
       key, allowed, std::move(note),
-      [key, member, &table](const ConfigNode& n, S& s) {
-        table.from_string(n.string(key, table.names()), &(s.*member));
+      [key, member, names, &table](const ConfigNode& n, S& s) {
+        string_to_enum(table, n.string(key, names), &(s.*member));
       },
       [member, &table, allowed](const S& s) -> std::string {
-        if (table.contains(s.*member)) return {};
+        if (std::string(enum_to_string(table, s.*member)) != "?") return {};
         return "= " + std::to_string(static_cast<long>(s.*member)) + ": must be " + allowed;
       },
-      [member, &table](const S& s) { return FieldValue(std::string(table.to_string(s.*member))); },
-      [member, &table](S& s, const FieldValue& v) { table.from_string(std::get<std::string>(v), &(s.*member)); });
+      [member, &table](const S& s) { return FieldValue(std::string(enum_to_string(table, s.*member))); },
+      [member, &table](S& s, const FieldValue& v) { string_to_enum(table, std::get<std::string>(v), &(s.*member)); });
 }
 
 // A non-empty list of distinct names, each one of `names` (ConfigNode::strings: an array or one

@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <string>
 
-#include "armtune/config/enum_table.hpp"
 #include "armtune/optimisers/optimizer.hpp"
 #include "armtune/optimisers/settings.hpp"
 
@@ -16,9 +15,8 @@ namespace armtune {
 
 enum class SwarmState { exploration, exploitation, convergence, stagnation };
 
-// The one string table: "exploration" | "exploitation" | "convergence" | "stagnation" (the
-// record's state column).
-const EnumTable<SwarmState>& swarm_state_names();
+// Its one string table (aspso.cpp): "exploration" | "exploitation" | "convergence" | "stagnation"
+// (the record's state column).
 const char* to_string(SwarmState state);
 
 // method.md §7.3 state table (7.4). d_hat: normalised diversity in [0,1]; stall_count: c, iterations

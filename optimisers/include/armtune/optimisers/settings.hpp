@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <string>
 
-#include "armtune/config/enum_table.hpp"
+#include <vector>
 
 namespace armtune {
 
@@ -22,11 +22,11 @@ enum class BoundHandling {
   clamp,    // x clamped to the face, that velocity component zeroed
   reflect,  // x mirrored at the face, that velocity component negated
 };
-// The one string table: "clamp" | "reflect".
-const EnumTable<BoundHandling>& bound_handling_names();
-const char* to_string(BoundHandling handling);
+// Its one string table (settings.cpp): "clamp" | "reflect".
+const char* bound_handling_to_string(BoundHandling handling);
 // True, and *handling set, for "clamp" or "reflect".
 bool string_to_bound_handling(const std::string& text, BoundHandling* handling);
+std::vector<std::string> bound_handling_names();
 
 // What ASPSO and standard PSO share: the swarm, its velocity clamp and bound handling, early
 // termination and the evaluation threads. Lengths are in normalised units (the box is [0,1]^D,

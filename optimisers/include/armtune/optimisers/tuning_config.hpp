@@ -10,8 +10,8 @@
 namespace armtune {
 
 struct TuningConfig {
-  std::string law;        // the law whose parameters are tuned
-  std::string optimizer;  // a name of optimizer_names()
+  Law law = Law::rbf_iitsmc;  // the law whose parameters are tuned
+  std::string optimizer;     // a name of optimizer_names()
   StopCriteria stop;
   OptimizerSettings settings;
   std::size_t threads = 0;  // 0 = every core
