@@ -2,12 +2,13 @@
 // so a test can check the loader against it) and random serial arms of any length.
 #pragma once
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <random>
-
-#include <Eigen/Dense>
+#include <vector>
 
 #include "armtune/plants/arm_model.hpp"
+#include "armtune/plants/dh.hpp"
 
 namespace armtune::test {
 
@@ -22,8 +23,6 @@ inline Eigen::Matrix3d cylinder_inertia(double m, double r, double l, int axis) 
 }
 
 inline ArmModel ur3_nominal() {
-  ArmModel m;
-  m.name = "ur3";
   const double pi = 3.14159265358979323846;
   const double d[6] = {0.1519, 0, 0, 0.11235, 0.08535, 0.0819};
   const double a[6] = {0, -0.24365, -0.21325, 0, 0, 0};
@@ -35,16 +34,19 @@ inline ArmModel ur3_nominal() {
   const double cyl_r[6] = {0.06, 0.054, 0.04, 0.03, 0.03, 0.03};
   const double cyl_l[6] = {0.15, 0.24365, 0.21325, 0.09, 0.09, 0.03};
   const int cyl_axis[6] = {1, 0, 0, 2, 2, 2};
+  std::vector<DhLink> table;
   for (int i = 0; i < 6; ++i) {
-    LinkParams l;
+    DhLink l;
     l.d = d[i];
     l.a = a[i];
     l.alpha = al[i];
     l.mass = mass[i];
     l.com = Eigen::Vector3d(com[i][0], com[i][1], com[i][2]);
     l.inertia = cylinder_inertia(mass[i], cyl_r[i], cyl_l[i], cyl_axis[i]);
-    m.links.push_back(l);
+    table.push_back(l);
   }
+  ArmModel m = dh_arm(table);
+  m.name = "ur3";
   m.effort_limit.resize(6);
   m.effort_limit << 56, 56, 28, 12, 12, 12;
   m.velocity_limit.resize(6);
@@ -65,10 +67,9 @@ inline ArmModel random_arm(int n, unsigned seed) {
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double pi = 3.14159265358979323846;
-  ArmModel m;
-  m.name = "random";
+  std::vector<DhLink> table;
   for (int i = 0; i < n; ++i) {
-    LinkParams l;
+    DhLink l;
     l.d = 0.15 * u(gen);
     l.a = 0.3 * u(gen);
     const double twists[4] = {0.0, pi / 2, -pi / 2, 0.7 * u(gen)};
@@ -81,8 +82,10 @@ inline ArmModel random_arm(int n, unsigned seed) {
     Eigen::Matrix3d R =
         Eigen::Quaterniond(Eigen::Vector4d(u(gen), u(gen), u(gen), u(gen)).normalized()).toRotationMatrix();
     l.inertia = R * Eigen::Vector3d(a1, a2, a3).asDiagonal() * R.transpose();
-    m.links.push_back(l);
+    table.push_back(l);
   }
+  ArmModel m = dh_arm(table);
+  m.name = "random";
   m.effort_limit = Eigen::VectorXd::Constant(n, 50.0);
   m.velocity_limit = Eigen::VectorXd::Constant(n, 3.0);
   m.armature = Eigen::VectorXd::Zero(n);

@@ -58,9 +58,9 @@ TEST(CliDynamics, JsonHasTheModelAndEqualsTheDynamicsComputedHere) {
     const json& l = j["model"]["links"][i];
     for (const char* key : {"d", "a", "alpha", "theta_offset", "mass", "com", "inertia"})
       ASSERT_TRUE(l.contains(key)) << "link " << i << " " << key;
-    EXPECT_NEAR(l["d"].get<double>(), fixture.links[i].d, 1e-12);
-    EXPECT_NEAR(l["a"].get<double>(), fixture.links[i].a, 1e-12);
-    EXPECT_NEAR(l["alpha"].get<double>(), fixture.links[i].alpha, 1e-12);
+    EXPECT_NEAR(l["d"].get<double>(), fixture.dh[i].d, 1e-12);
+    EXPECT_NEAR(l["a"].get<double>(), fixture.dh[i].a, 1e-12);
+    EXPECT_NEAR(l["alpha"].get<double>(), fixture.dh[i].alpha, 1e-12);
     EXPECT_NEAR(l["mass"].get<double>(), fixture.links[i].mass, 1e-12);
     ASSERT_EQ(l["com"].size(), 3u);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(l["com"][k].get<double>(), fixture.links[i].com[k], 1e-12);

@@ -139,14 +139,13 @@ TEST(ExternalTorque, RejectsBadSizes) {
 // One link about a vertical axis (no gravity torque): M q̈ = τ − Fv q̇ − A sin(ω t) has the
 // closed form used below; a wrong stage time would make the error O(h) instead of O(h³).
 ArmModel one_link() {
-  ArmModel m;
-  m.name = "one";
-  LinkParams l;
+  DhLink l;
   l.a = 0.3;
   l.mass = 2.0;
   l.com = Eigen::Vector3d(-0.1, 0.0, 0.0);
   l.inertia = test::cylinder_inertia(2.0, 0.03, 0.3, 0);
-  m.links.push_back(l);
+  ArmModel m = dh_arm({l});
+  m.name = "one";
   m.armature = VectorXd::Zero(1);
   m.friction.coulomb = VectorXd::Zero(1);
   m.friction.viscous = VectorXd::Constant(1, 0.05);

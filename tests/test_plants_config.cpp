@@ -27,9 +27,9 @@ TEST(ArmLoader, ShippedUr3MatchesSpecNumbers) {
   const ArmModel ref = test::ur3_nominal();
   ASSERT_EQ(m.dof(), 6);
   for (int i = 0; i < 6; ++i) {
-    EXPECT_DOUBLE_EQ(m.links[i].d, ref.links[i].d) << i;
-    EXPECT_DOUBLE_EQ(m.links[i].a, ref.links[i].a) << i;
-    EXPECT_DOUBLE_EQ(m.links[i].alpha, ref.links[i].alpha) << i;
+    EXPECT_DOUBLE_EQ(m.dh[i].d, ref.dh[i].d) << i;
+    EXPECT_DOUBLE_EQ(m.dh[i].a, ref.dh[i].a) << i;
+    EXPECT_DOUBLE_EQ(m.dh[i].alpha, ref.dh[i].alpha) << i;
     EXPECT_DOUBLE_EQ(m.links[i].mass, ref.links[i].mass) << i;
     EXPECT_TRUE(m.links[i].com.isApprox(ref.links[i].com)) << i;
     EXPECT_LT((m.links[i].inertia - ref.links[i].inertia).norm(), 1e-10) << i;

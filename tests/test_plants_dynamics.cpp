@@ -21,6 +21,7 @@
 #include "alloc_counter.hpp"
 #include "arm_fixtures.hpp"
 #include "armtune/plants/arm_model.hpp"
+#include "armtune/plants/dh.hpp"
 #include "armtune/plants/dynamics.hpp"
 
 namespace armtune {
@@ -44,7 +45,7 @@ Pose dh_pose(const ArmModel& m, const VectorXd& q) {
   Pose p;
   Matrix4d T = Matrix4d::Identity();
   for (int k = 0; k < m.dof(); ++k) {
-    const LinkParams& l = m.links[k];
+    const DhParams& l = m.dh[k];
     const double th = q[k] + l.theta_offset;
     Matrix4d rz = Matrix4d::Identity(), tz = Matrix4d::Identity(), tx = Matrix4d::Identity(),
              rx = Matrix4d::Identity();
@@ -54,7 +55,7 @@ Pose dh_pose(const ArmModel& m, const VectorXd& q) {
     rx.block<2, 2>(1, 1) << std::cos(l.alpha), -std::sin(l.alpha), std::sin(l.alpha), std::cos(l.alpha);
     T = T * rz * tz * tx * rx;
     p.T.push_back(T);
-    p.com.push_back(T.topLeftCorner<3, 3>() * l.com + T.topRightCorner<3, 1>());
+    p.com.push_back(T.topLeftCorner<3, 3>() * m.links[k].com + T.topRightCorner<3, 1>());
   }
   return p;
 }
@@ -298,9 +299,7 @@ TEST(Dynamics, ForwardDynamicsInvertsInverseDynamics) {
 //   with gravity (0, −g0, 0): U = m g0 [sθ (a+cx) + cθ (cα cy − sα cz)],
 //   G = m g0 [cθ (a+cx) − sθ (cα cy − sα cz)],  θ = q + θ_offset,  and C = 0.
 TEST(Dynamics, OneLinkPendulumMatchesClosedForm) {
-  ArmModel m;
-  m.name = "pendulum";
-  LinkParams l;
+  DhLink l;
   l.a = 0.4;
   l.d = 0.1;
   l.alpha = 0.7;
@@ -308,7 +307,8 @@ TEST(Dynamics, OneLinkPendulumMatchesClosedForm) {
   l.mass = 1.5;
   l.com = Vector3d(-0.15, 0.03, 0.05);
   l.inertia << 0.010, 0.001, -0.002, 0.001, 0.012, 0.0015, -0.002, 0.0015, 0.008;
-  m.links.push_back(l);
+  ArmModel m = dh_arm({l});
+  m.name = "pendulum";
   const double g0 = 9.81;
   m.gravity = Vector3d(0, -g0, 0);
   m.armature = VectorXd::Constant(1, 0.004);

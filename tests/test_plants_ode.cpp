@@ -49,14 +49,13 @@ void forwarding_ode_free(void* ptr, dsizeint) { std::free(ptr); }
 // One link swinging about z0 under gravity along −y: a physical pendulum with pivot–CoM
 // distance L, hanging at q = 0 (theta_offset = −π/2).
 ArmModel pendulum(double mass, double L, double I_c) {
-  ArmModel m;
-  m.name = "pendulum";
-  LinkParams l;
+  DhLink l;
   l.mass = mass;
   l.com = Eigen::Vector3d(L, 0.0, 0.0);
   l.theta_offset = -kPi / 2;
   l.inertia = Eigen::Matrix3d::Identity() * I_c;
-  m.links.push_back(l);
+  ArmModel m = dh_arm({l});
+  m.name = "pendulum";
   m.gravity = Eigen::Vector3d(0.0, -9.81, 0.0);
   m.armature = Eigen::VectorXd::Zero(1);
   m.friction.coulomb = Eigen::VectorXd::Zero(1);

@@ -1,16 +1,18 @@
 #include "armtune/plants/arm_loader.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <vector>
 
-#include <Eigen/Eigenvalues>
+#include "armtune/plants/dh.hpp"
 
 namespace armtune {
 
 std::string inertia_problem(const Eigen::Matrix3d& I) {
   if (!I.allFinite()) return "has a non-finite entry";
-  if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + I.cwiseAbs().maxCoeff()))
-    return "is not symmetric";
+  if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + I.cwiseAbs().maxCoeff())) return "is not symmetric";
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
   const Eigen::Vector3d l = es.eigenvalues();  // ascending
   std::ostringstream os;
@@ -28,15 +30,14 @@ std::string inertia_problem(const Eigen::Matrix3d& I) {
 }
 
 ArmModel read_arm(const ConfigNode& node) {
-  ArmModel m;
-  m.name = node.string_or("name", "arm");
-  const Eigen::VectorXd g = node.array("gravity", 3, Range::any());
-  m.gravity = g;
+  const std::string name = node.string_or("name", "arm");
+  const Eigen::Vector3d gravity = node.array("gravity", 3, Range::any());
   const std::vector<ConfigNode> links = node.table_array("link");
   if (links.empty()) node.fail("link", "missing: at least one [[link]] table is required");
   const int n = static_cast<int>(links.size());
+  std::vector<DhLink> table;
   for (const ConfigNode& l : links) {
-    LinkParams p;
+    DhLink p;
     p.d = l.number("d", Range::any());
     p.a = l.number("a", Range::any());
     p.alpha = l.number("alpha", Range::closed(-2 * M_PI, 2 * M_PI));
@@ -49,21 +50,34 @@ ArmModel read_arm(const ConfigNode& node) {
         in[4], in[5], in[2];
     const std::string why = inertia_problem(p.inertia);
     if (!why.empty()) l.fail("inertia", "the tensor [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] " + why);
-    m.links.push_back(p);
+    table.push_back(p);
   }
+  ArmModel m = dh_arm(table);
+  m.name = name;
+  m.source = node.file();
+  m.gravity = gravity;
   const ConfigNode lim = node.child("limits");
   m.effort_limit = lim.vector("effort", n, Range::positive());
   m.velocity_limit = lim.vector("velocity", n, Range::positive());
-  m.armature = node.has("armature") ? node.vector("armature", n, Range::non_negative())
-                                    : Eigen::VectorXd::Zero(n);
-  const ConfigNode fr = node.child("friction");
-  m.friction.coulomb = fr.vector("coulomb", n, Range::non_negative());
-  m.friction.viscous = fr.vector("viscous", n, Range::non_negative());
-  m.friction.stribeck = fr.boolean_or("stribeck", false);
-  m.friction.static_ = fr.has("static") ? fr.vector("static", n, Range::non_negative()) : m.friction.coulomb;
-  m.friction.stribeck_velocity = fr.number_or("stribeck_velocity", 0.01, Range::positive());
-  m.friction.smoothing = fr.number("smoothing", Range::positive());
+  if (lim.has("position_lower")) m.position_lower = lim.vector("position_lower", n, Range::any());
+  if (lim.has("position_upper")) m.position_upper = lim.vector("position_upper", n, Range::any());
+  for (int i = 0; i < n; ++i)
+    if (!(m.position_lower[i] < m.position_upper[i]))
+      lim.fail("position_upper", "must be > position_lower on every joint (joint " + std::to_string(i + 1) + ")");
+  m.armature = node.has("armature") ? node.vector("armature", n, Range::non_negative()) : Eigen::VectorXd::Zero(n);
+  m.friction = read_friction(node.child("friction"), n);
   return m;
+}
+
+FrictionParams read_friction(const ConfigNode& fr, int n) {
+  FrictionParams f;
+  f.coulomb = fr.vector("coulomb", n, Range::non_negative());
+  f.viscous = fr.vector("viscous", n, Range::non_negative());
+  f.stribeck = fr.boolean_or("stribeck", false);
+  f.static_ = fr.has("static") ? fr.vector("static", n, Range::non_negative()) : f.coulomb;
+  f.stribeck_velocity = fr.number_or("stribeck_velocity", 0.01, Range::positive());
+  f.smoothing = fr.number("smoothing", Range::positive());
+  return f;
 }
 
 ArmModel load_arm(const std::string& path, const std::vector<std::string>& overrides) {

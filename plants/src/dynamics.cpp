@@ -1,15 +1,15 @@
-// Analytic rigid-body dynamics (SPEC §1). Everything is in base coordinates: forward
-// kinematics rotates each link's inertia once, so Newton–Euler needs no backward frame
-// transforms (moments are summed about the base origin and projected on each joint line
-// through its Plücker coordinates), and CRBA works on subtree inertias about the base origin.
+// Analytic rigid-body dynamics (method.md §1.4). Everything is in base coordinates: forward
+// kinematics places the frames from the joint placements and rotates each link's inertia once,
+// so Newton–Euler needs no backward frame transforms (moments are summed about the base origin
+// and projected on each joint line through its Plücker coordinates), and CRBA works on subtree
+// inertias about the base origin.
 #include "armtune/plants/dynamics.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Geometry>
 
 namespace armtune {
 namespace {
@@ -20,24 +20,23 @@ using Eigen::VectorXd;
 
 void check_size(const ArmData& data, Eigen::Index size, const char* what) {
   if (size != data.n) {
-    throw std::invalid_argument(std::string("armtune dynamics: ") + what + " has size " +
-                                std::to_string(size) + ", expected " + std::to_string(data.n));
+    throw std::invalid_argument(std::string("armtune dynamics: ") + what + " has size " + std::to_string(size) +
+                                ", expected " + std::to_string(data.n));
   }
 }
 
 void check_model(const ArmModel& model, const ArmData& data) {
-  if (model.dof() != data.n) {
-    throw std::invalid_argument("armtune dynamics: model has " + std::to_string(model.dof()) +
-                                " links, ArmData was sized for " + std::to_string(data.n));
+  if (model.dof() != data.n || static_cast<int>(model.links.size()) != data.n) {
+    throw std::invalid_argument("armtune dynamics: model has " + std::to_string(model.dof()) + " joints and " +
+                                std::to_string(model.links.size()) + " links, ArmData was sized for " +
+                                std::to_string(data.n));
   }
   if (model.armature.size() != 0 && model.armature.size() != data.n) {
     throw std::invalid_argument("armtune dynamics: model.armature must have 0 or n entries");
   }
 }
 
-double armature_of(const ArmModel& model, int k) {
-  return model.armature.size() == 0 ? 0.0 : model.armature[k];
-}
+double armature_of(const ArmModel& model, int k) { return model.armature.size() == 0 ? 0.0 : model.armature[k]; }
 
 // The hot loops work on three plain doubles per vector rather than Eigen::Vector3d: GCC splits
 // a Vector3d into a 2-lane and a 1-lane part and spills them through the stack, and the mixed-
@@ -68,6 +67,102 @@ inline Sym3 load_sym(const Matrix3d& m) { return {m(0, 0), m(0, 1), m(0, 2), m(1
 inline V3 operator*(const Sym3& I, const V3& v) {
   return {I.xx * v.x + I.xy * v.y + I.xz * v.z, I.xy * v.x + I.yy * v.y + I.yz * v.z,
           I.xz * v.x + I.yz * v.y + I.zz * v.z};
+}
+
+// A frame in base coordinates: its axes and origin.
+struct Frame {
+  V3 x, y, z, o;
+};
+inline V3 load_col(const Matrix3d& m, int j) { return {m(0, j), m(1, j), m(2, j)}; }
+
+// Turns frame F's axes by the elementary rotation of `kind` with cosine c and sine s about its
+// own x, y or z axis: [x y z] ← [x y z] · Rot(kind, c, s).
+inline void turn(RotationKind kind, double c, double s, Frame& F) {
+  switch (kind) {
+    case RotationKind::x: {
+      const V3 y = c * F.y + s * F.z;
+      F.z = c * F.z - s * F.y;
+      F.y = y;
+      break;
+    }
+    case RotationKind::y: {
+      const V3 x = c * F.x - s * F.z;
+      F.z = s * F.x + c * F.z;
+      F.x = x;
+      break;
+    }
+    case RotationKind::z: {
+      const V3 x = c * F.x + s * F.y;
+      F.y = c * F.y - s * F.x;
+      F.x = x;
+      break;
+    }
+    case RotationKind::identity:
+    case RotationKind::general:
+      break;
+  }
+}
+
+// [x y z] ← [x y z] · R for a general rotation R.
+inline void turn_general(const Matrix3d& R, Frame& F) {
+  const V3 x = R(0, 0) * F.x + R(1, 0) * F.y + R(2, 0) * F.z;
+  const V3 y = R(0, 1) * F.x + R(1, 1) * F.y + R(2, 1) * F.z;
+  const V3 z = R(0, 2) * F.x + R(1, 2) * F.y + R(2, 2) * F.z;
+  F.x = x;
+  F.y = y;
+  F.z = z;
+}
+
+// F ← F · P: the origin moves by P's translation along F's axes, then the axes turn.
+inline void apply(const Placement& P, Frame& F) {
+  const Vector3d& t = P.translation;
+  F.o = F.o + t[0] * F.x + t[1] * F.y + t[2] * F.z;
+  switch (P.kind) {
+    case RotationKind::identity:
+      break;
+    case RotationKind::x:
+      turn(RotationKind::x, P.rotation(1, 1), P.rotation(2, 1), F);
+      break;
+    case RotationKind::y:
+      turn(RotationKind::y, P.rotation(0, 0), P.rotation(0, 2), F);
+      break;
+    case RotationKind::z:
+      turn(RotationKind::z, P.rotation(0, 0), P.rotation(1, 0), F);
+      break;
+    case RotationKind::general:
+      turn_general(P.rotation, F);
+      break;
+  }
+}
+
+// The joint's axis in base coordinates, from its joint frame J.
+inline V3 world_axis(const Joint& joint, const Frame& J) {
+  switch (joint.axis_kind) {
+    case RotationKind::x:
+      return J.x;
+    case RotationKind::y:
+      return J.y;
+    case RotationKind::z:
+      return J.z;
+    default:
+      return joint.axis[0] * J.x + joint.axis[1] * J.y + joint.axis[2] * J.z;
+  }
+}
+
+// F ← F · Rot(axis, θ) given c = cos θ, s = sin θ: an elementary turn for an axis-aligned joint,
+// Rodrigues' formula R = c 1 + s [u]× + (1 − c) u uᵀ otherwise.
+inline void turn_by_joint(const Joint& joint, double c, double s, Frame& F) {
+  if (joint.axis_kind != RotationKind::general) {
+    turn(joint.axis_kind, c, s, F);
+    return;
+  }
+  const Vector3d& u = joint.axis;
+  const double v = 1.0 - c;
+  Matrix3d R;
+  R << c + v * u[0] * u[0], v * u[0] * u[1] - s * u[2], v * u[0] * u[2] + s * u[1],  //
+      v * u[1] * u[0] + s * u[2], c + v * u[1] * u[1], v * u[1] * u[2] - s * u[0],   //
+      v * u[2] * u[0] - s * u[1], v * u[2] * u[1] + s * u[0], c + v * u[2] * u[2];
+  turn_general(R, F);
 }
 
 // One Newton–Euler pass on the kinematics already in `d`, written to `out`:
@@ -221,6 +316,7 @@ bool ldlt_solve(const double* M, double* F, double* inv_d, double* x, int n_runt
 
 ArmData::ArmData(const ArmModel& model) : n(model.dof()) {
   if (n < 1) throw std::invalid_argument("ArmData: the model has no links");
+  check_structure(model);
   if (model.armature.size() != 0 && model.armature.size() != n) {
     throw std::invalid_argument("ArmData: model.armature must have 0 or n entries");
   }
@@ -246,9 +342,6 @@ ArmData::ArmData(const ArmModel& model) : n(model.dof()) {
   comp_inertia.assign(un, Matrix3d::Zero());
   comp_first.assign(un, Vector3d::Zero());
   comp_mass.assign(un, 0.0);
-  cos_alpha.assign(un, 1.0);
-  sin_alpha.assign(un, 0.0);
-  alpha_cached.assign(un, std::numeric_limits<double>::quiet_NaN());
   unit = VectorXd::Zero(n);
   zero = VectorXd::Zero(n);
 }
@@ -256,40 +349,39 @@ ArmData::ArmData(const ArmModel& model) : n(model.dof()) {
 void forward_kinematics(const ArmModel& model, ArmData& d, const Eigen::Ref<const VectorXd>& q) {
   check_model(model, d);
   check_size(d, q.size(), "q");
-  // Frame k+1 = frame k · Rot_z(θ) Trans_z(d) Trans_x(a) Rot_x(α): with X, Y, Z the axes of
-  // frame k, x' = cθ X + sθ Y, y' = cα(−sθ X + cθ Y) + sα Z, z' = −sα(−sθ X + cθ Y) + cα Z,
-  // and the origin moves by a x' + d Z. The previous frame stays in registers.
-  V3 X{1.0, 0.0, 0.0};
-  V3 Y{0.0, 1.0, 0.0};
-  V3 Z{0.0, 0.0, 1.0};
-  V3 o_prev{0.0, 0.0, 0.0};
+  // Per joint k (method.md §1.2): J_k = L_{k-1} · placement_k, L_k = J_k · Rot(axis_k, q_k + offset_k),
+  // then the next joint frame (or the tip) and link k's inertial frame from L_k. The current
+  // frame stays in registers. For a DH-built model these are exactly the DH recursion's
+  // operations (dh.hpp): the x turn of F_k, the z turn of the joint, and o + a x + 0 y + d z,
+  // whose "+ 0 y" is exact because an origin coordinate is never −0 (it starts at +0 and a sum
+  // that cancels rounds to +0).
+  const Placement& p0 = model.joints[0].placement;
+  Frame J{load_col(p0.rotation, 0), load_col(p0.rotation, 1), load_col(p0.rotation, 2), load(p0.translation)};
   for (int k = 0; k < d.n; ++k) {
-    const LinkParams& link = model.links[k];
-    if (!(link.alpha == d.alpha_cached[k])) {
-      d.cos_alpha[k] = std::cos(link.alpha);
-      d.sin_alpha[k] = std::sin(link.alpha);
-      d.alpha_cached[k] = link.alpha;
-    }
-    const double ca = d.cos_alpha[k];
-    const double sa = d.sin_alpha[k];
-    const double theta = q[k] + link.theta_offset;
-    const double ct = std::cos(theta);
-    const double st = std::sin(theta);
-    store(d.joint_axis[k], Z);
-    store(d.joint_origin[k], o_prev);
-    store(d.plucker[k], cross(o_prev, Z));
-    const V3 x_new = ct * X + st * Y;
-    const V3 y_tmp = ct * Y - st * X;
-    const V3 y_new = ca * y_tmp + sa * Z;
-    const V3 z_new = ca * Z - sa * y_tmp;
-    const V3 o = o_prev + link.a * x_new + link.d * Z;
-    const double R[3][3] = {{x_new.x, y_new.x, z_new.x}, {x_new.y, y_new.y, z_new.y}, {x_new.z, y_new.z, z_new.z}};
+    const Joint& joint = model.joints[k];
+    const Link& link = model.links[k];
+    const V3 axis = world_axis(joint, J);
+    store(d.joint_axis[k], axis);
+    store(d.joint_origin[k], J.o);
+    store(d.plucker[k], cross(J.o, axis));
+
+    Frame L = J;  // the link frame: J_k turned by the joint
+    const double theta = q[k] + joint.offset;
+    turn_by_joint(joint, std::cos(theta), std::sin(theta), L);
+
+    const Placement& next = k + 1 < d.n ? model.joints[k + 1].placement : model.tip;
+    J = L;
+    apply(next, J);
+    Frame In = L;  // link k's inertial frame
+    apply(link.inertial_frame, In);
+
+    const double R[3][3] = {{In.x.x, In.y.x, In.z.x}, {In.x.y, In.y.y, In.z.y}, {In.x.z, In.y.z, In.z.z}};
     Matrix3d& Rk = d.rotation[k];
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) Rk(i, j) = R[i][j];
-    store(d.origin[k], o);
+    store(d.origin[k], J.o);
     const Vector3d& lc = link.com;
-    store(d.com[k], o + (lc[0] * x_new + lc[1] * y_new + lc[2] * z_new));
+    store(d.com[k], In.o + (lc[0] * In.x + lc[1] * In.y + lc[2] * In.z));
     // R I Rᵀ is symmetric: T = R I, then the upper triangle of T Rᵀ, mirrored.
     const Matrix3d& I = link.inertia;
     double T[3][3];
@@ -303,10 +395,6 @@ void forward_kinematics(const ArmModel& model, ArmData& d, const Eigen::Ref<cons
         W(j, i) = w;
       }
     }
-    X = x_new;
-    Y = y_new;
-    Z = z_new;
-    o_prev = o;
   }
 }
 

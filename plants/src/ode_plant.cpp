@@ -1,4 +1,4 @@
-// The Open Dynamics Engine plant (SPEC §1); mapping and numerics are documented in ode_plant.hpp.
+// The Open Dynamics Engine plant (method.md §1.6); mapping and numerics are documented in ode_plant.hpp.
 #include "armtune/plants/ode_plant.hpp"
 
 #include <ode/ode.h>
@@ -15,9 +15,7 @@ namespace ode_detail {
 void WorldDeleter::operator()(dxWorld* w) const noexcept { dWorldDestroy(w); }
 void BodyDeleter::operator()(dxBody* b) const noexcept { dBodyDestroy(b); }
 void JointDeleter::operator()(dxJoint* j) const noexcept { dJointDestroy(j); }
-void ThreadingDeleter::operator()(dxThreadingImplementation* t) const noexcept {
-  dThreadingFreeImplementation(t);
-}
+void ThreadingDeleter::operator()(dxThreadingImplementation* t) const noexcept { dThreadingFreeImplementation(t); }
 }  // namespace ode_detail
 
 namespace {
@@ -42,25 +40,66 @@ void ensure_ode_ready_for_this_thread() {
   }
 }
 
-// Standard DH step (SPEC §1): Rot_z(theta) · Trans_z(d) · Trans_x(a) · Rot_x(alpha).
-Eigen::Isometry3d dh_transform(const LinkParams& l, double q) {
-  const double th = q + l.theta_offset;
-  const double ct = std::cos(th), st = std::sin(th);
-  const double ca = std::cos(l.alpha), sa = std::sin(l.alpha);
+Eigen::Isometry3d to_isometry(const Placement& p) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() << ct, -st * ca, st * sa,  //
-      st, ct * ca, -ct * sa,            //
-      0.0, sa, ca;
-  T.translation() << l.a * ct, l.a * st, l.d;
+  T.linear() = p.rotation;
+  T.translation() = p.translation;
   return T;
+}
+
+// The joint's rotation Rot(axis, theta) as a transform: written out for a frame axis, Eigen's
+// angle-axis formula otherwise (independent of the joint-space model's forward kinematics).
+Eigen::Isometry3d joint_motion(const Joint& j, double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  switch (j.axis_kind) {
+    case RotationKind::x:
+      T.linear() << 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c;
+      break;
+    case RotationKind::y:
+      T.linear() << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
+      break;
+    case RotationKind::z:
+      T.linear() << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+      break;
+    default:
+      T.linear() = Eigen::AngleAxisd(theta, j.axis).toRotationMatrix();
+      break;
+  }
+  return T;
+}
+
+// Joint k's axis in world coordinates from its joint frame's rotation.
+Eigen::Vector3d world_axis(const Joint& j, const Eigen::Matrix3d& R) {
+  switch (j.axis_kind) {
+    case RotationKind::x:
+      return R.col(0);
+    case RotationKind::y:
+      return R.col(1);
+    case RotationKind::z:
+      return R.col(2);
+    default:
+      return R * j.axis;
+  }
+}
+
+// The frames of link i at joint angle q_i, from its joint frame J (world):
+//   inertial frame = J · Rot(q_i + offset) · inertial_frame, next joint frame (or tip) likewise.
+struct LinkPose {
+  Eigen::Isometry3d inertial, next;
+};
+LinkPose link_pose(const ArmModel& m, int i, const Eigen::Isometry3d& J, double q) {
+  const Joint& joint = m.joints[static_cast<size_t>(i)];
+  const Eigen::Isometry3d S = joint_motion(joint, q + joint.offset);
+  const Placement& next = i + 1 < m.dof() ? m.joints[static_cast<size_t>(i + 1)].placement : m.tip;
+  return {J * (S * to_isometry(m.links[static_cast<size_t>(i)].inertial_frame)), J * (S * to_isometry(next))};
 }
 
 Eigen::Vector3d to_eigen(const dReal* v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 
 void validate(const ArmModel& m, double h) {
   if (!(h > 0.0) || !std::isfinite(h))
-    throw std::invalid_argument("OdePlant: step h must be finite and > 0 (s), got " +
-                                std::to_string(h));
+    throw std::invalid_argument("OdePlant: step h must be finite and > 0 (s), got " + std::to_string(h));
   if (m.dof() < 1) throw std::invalid_argument("OdePlant: model has no links");
   if (m.armature.size() != 0) {
     if (m.armature.size() != m.dof())
@@ -70,10 +109,14 @@ void validate(const ArmModel& m, double h) {
           "OdePlant: non-zero armature is not supported by the ODE plant (hinges have no "
           "reflected-rotor inertia); use the analytic plant or armature = 0");
   }
+  try {
+    check_structure(m);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("OdePlant: ") + e.what());
+  }
   for (int i = 0; i < m.dof(); ++i) {
-    const LinkParams& l = m.links[static_cast<size_t>(i)];
-    if (!(l.mass > 0.0))
-      throw std::invalid_argument("OdePlant: links[" + std::to_string(i) + "].mass must be > 0");
+    const Link& l = m.links[static_cast<size_t>(i)];
+    if (!(l.mass > 0.0)) throw std::invalid_argument("OdePlant: links[" + std::to_string(i) + "].mass must be > 0");
     const Eigen::Matrix3d& I = l.inertia;
     const bool symmetric = (I - I.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * I.norm();
     if (!symmetric || I.llt().info() != Eigen::Success)
@@ -104,10 +147,8 @@ OdePlant::OdePlant(const ArmModel& true_model, const PlantLoads& loads, double h
   dWorldID w = world_.get();
   // A private stepping implementation, so that worlds in different threads never share one.
   threading_.reset(dThreadingAllocateSelfThreadedImplementation());
-  if (!threading_)
-    throw std::runtime_error("OdePlant: dThreadingAllocateSelfThreadedImplementation failed");
-  dWorldSetStepThreadingImplementation(w, dThreadingImplementationGetFunctions(threading_.get()),
-                                       threading_.get());
+  if (!threading_) throw std::runtime_error("OdePlant: dThreadingAllocateSelfThreadedImplementation failed");
+  dWorldSetStepThreadingImplementation(w, dThreadingImplementationGetFunctions(threading_.get()), threading_.get());
   dWorldSetGravity(w, model_.gravity.x(), model_.gravity.y(), model_.gravity.z());
   dWorldSetERP(w, kErp);
   dWorldSetCFM(w, kCfm);
@@ -118,15 +159,15 @@ OdePlant::OdePlant(const ArmModel& true_model, const PlantLoads& loads, double h
   bodies_.reserve(static_cast<size_t>(n));
   joints_.reserve(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
-    const LinkParams& l = model_.links[static_cast<size_t>(i)];
+    const Link& l = model_.links[static_cast<size_t>(i)];
     bodies_.emplace_back(dBodyCreate(w));
     dBodyID b = bodies_.back().get();
-    // Body origin at the CoM, body axes = DH frame i: the inertia needs no rotation/translation.
+    // Body origin at the CoM, body axes = the link's inertial frame: the inertia needs no
+    // rotation/translation.
     dMass mass;
     dMassSetZero(&mass);
     const Eigen::Matrix3d& I = l.inertia;
-    dMassSetParameters(&mass, l.mass, 0.0, 0.0, 0.0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
-                       I(1, 2));
+    dMassSetParameters(&mass, l.mass, 0.0, 0.0, 0.0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
     if (dMassCheck(&mass) == 0)
       throw std::invalid_argument("OdePlant: links[" + std::to_string(i) +
                                   "] mass/inertia rejected by ODE (triangle inequality)");
@@ -153,34 +194,34 @@ OdePlant::~OdePlant() {
   if (world_) dWorldSetStepThreadingImplementation(world_.get(), nullptr, nullptr);
 }
 
-void OdePlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
-                     const Eigen::Ref<const Eigen::VectorXd>& dq, double t0) {
+void OdePlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq,
+                     double t0) {
   const int n = model_.dof();
   if (q.size() != n || dq.size() != n)
-    throw std::invalid_argument("OdePlant::reset: q and dq must have n = " + std::to_string(n) +
-                                " entries");
+    throw std::invalid_argument("OdePlant::reset: q and dq must have n = " + std::to_string(n) + " entries");
   ensure_ode_ready_for_this_thread();
-  // Forward kinematics and velocity propagation along the chain, base coordinates:
-  //   ω_i = ω_{i-1} + dq_i z_{i-1};  v(o_{i-1}) is shared by links i-1 and i (it lies on hinge i);
-  //   v(c_i) = v(o_{i-1}) + ω_i × (c_i − o_{i-1});  v(o_i) = v(o_{i-1}) + ω_i × (o_i − o_{i-1}).
-  Eigen::Isometry3d T_prev = Eigen::Isometry3d::Identity();
+  // Forward kinematics and velocity propagation along the chain, base coordinates, with J_i the
+  // joint frame of joint i, z_i its axis and o_i its origin (on the hinge):
+  //   ω_i = ω_{i-1} + dq_i z_i;  v(o_i) is shared by links i-1 and i (it lies on hinge i);
+  //   v(c_i) = v(o_i) + ω_i × (c_i − o_i);  v(o_{i+1}) = v(o_i) + ω_i × (o_{i+1} − o_i).
+  Eigen::Isometry3d J = to_isometry(model_.joints[0].placement);
   Eigen::Vector3d w_prev = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_origin_prev = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_origin = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) {
-    const LinkParams& l = model_.links[static_cast<size_t>(i)];
-    const Eigen::Vector3d z_prev = T_prev.linear().col(2);
-    const Eigen::Vector3d o_prev = T_prev.translation();
-    const Eigen::Isometry3d T = T_prev * dh_transform(l, q(i));
-    const Eigen::Vector3d c = T * l.com;
-    const Eigen::Vector3d w_i = w_prev + dq(i) * z_prev;
-    const Eigen::Vector3d v_c = v_origin_prev + w_i.cross(c - o_prev);
-    const Eigen::Vector3d v_o = v_origin_prev + w_i.cross(T.translation() - o_prev);
+    const Link& l = model_.links[static_cast<size_t>(i)];
+    const Eigen::Vector3d z = world_axis(model_.joints[static_cast<size_t>(i)], J.linear());
+    const Eigen::Vector3d o = J.translation();
+    const LinkPose pose = link_pose(model_, i, J, q(i));
+    const Eigen::Vector3d c = pose.inertial * l.com;
+    const Eigen::Vector3d w_i = w_prev + dq(i) * z;
+    const Eigen::Vector3d v_c = v_origin + w_i.cross(c - o);
+    const Eigen::Vector3d v_next = v_origin + w_i.cross(pose.next.translation() - o);
 
     dBodyID b = bodies_[static_cast<size_t>(i)].get();
     dBodySetPosition(b, c.x(), c.y(), c.z());
     dMatrix3 R;  // ODE's 3×4 row-major layout
     for (int r = 0; r < 3; ++r) {
-      for (int k = 0; k < 3; ++k) R[4 * r + k] = T.linear()(r, k);
+      for (int k = 0; k < 3; ++k) R[4 * r + k] = pose.inertial.linear()(r, k);
       R[4 * r + 3] = 0.0;
     }
     dBodySetRotation(b, R);
@@ -188,27 +229,26 @@ void OdePlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
     dBodySetAngularVel(b, w_i.x(), w_i.y(), w_i.z());
     dBodySetForce(b, 0.0, 0.0, 0.0);
     dBodySetTorque(b, 0.0, 0.0, 0.0);
-    T_prev = T;
+    J = pose.next;
     w_prev = w_i;
-    v_origin_prev = v_o;
+    v_origin = v_next;
   }
   // Re-anchor the hinges at the new pose (dJointSetHingeAxis takes the current relative
   // orientation as angle 0), so that q_i = q_i(reset) + hinge angle.
-  T_prev = Eigen::Isometry3d::Identity();
+  J = to_isometry(model_.joints[0].placement);
   for (int i = 0; i < n; ++i) {
     dJointID j = joints_[static_cast<size_t>(i)].get();
-    const Eigen::Vector3d o_prev = T_prev.translation();
-    const Eigen::Vector3d z_prev = T_prev.linear().col(2);
-    dJointSetHingeAnchor(j, o_prev.x(), o_prev.y(), o_prev.z());
-    dJointSetHingeAxis(j, z_prev.x(), z_prev.y(), z_prev.z());
-    T_prev = T_prev * dh_transform(model_.links[static_cast<size_t>(i)], q(i));
+    const Eigen::Vector3d o = J.translation();
+    const Eigen::Vector3d z = world_axis(model_.joints[static_cast<size_t>(i)], J.linear());
+    dJointSetHingeAnchor(j, o.x(), o.y(), o.z());
+    dJointSetHingeAxis(j, z.x(), z.y(), z.z());
+    J = link_pose(model_, i, J, q(i)).next;
   }
   t0_ = t0;
   steps_ = 0;
   q_offset_ = q;
   unwrapped_.setZero();
-  for (int i = 0; i < n; ++i)
-    raw_prev_(i) = dJointGetHingeAngle(joints_[static_cast<size_t>(i)].get());
+  for (int i = 0; i < n; ++i) raw_prev_(i) = dJointGetHingeAngle(joints_[static_cast<size_t>(i)].get());
   read_joints();
 }
 
@@ -232,8 +272,7 @@ void OdePlant::read_joints() {
 void OdePlant::advance(const Eigen::Ref<const Eigen::VectorXd>& tau, double period) {
   const int n = model_.dof();
   if (tau.size() != n)
-    throw std::invalid_argument("OdePlant::advance: tau must have n = " + std::to_string(n) +
-                                " entries");
+    throw std::invalid_argument("OdePlant::advance: tau must have n = " + std::to_string(n) + " entries");
   const double ratio = period / h_;
   const long long count = std::isfinite(ratio) ? std::llround(ratio) : 0;
   if (count < 1 || std::abs(ratio - static_cast<double>(count)) > 1e-9 * static_cast<double>(count))
@@ -244,8 +283,7 @@ void OdePlant::advance(const Eigen::Ref<const Eigen::VectorXd>& tau, double peri
   dWorldID w = world_.get();
   for (long long k = 0; k < count; ++k) {
     external_torque(model_, loads_, time(), dq_, tau_ext_);
-    for (int i = 0; i < n; ++i)
-      dJointAddHingeTorque(joints_[static_cast<size_t>(i)].get(), tau(i) - tau_ext_(i));
+    for (int i = 0; i < n; ++i) dJointAddHingeTorque(joints_[static_cast<size_t>(i)].get(), tau(i) - tau_ext_(i));
     if (dWorldStep(w, h_) == 0) throw std::runtime_error("OdePlant: dWorldStep failed (memory)");
     ++steps_;
     read_joints();

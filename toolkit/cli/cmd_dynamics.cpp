@@ -47,11 +47,13 @@ int run_dynamics(const DynamicsOptions& o) {
   if (o.json) {
     nlohmann::json j;
     nlohmann::json links = nlohmann::json::array();
-    for (const LinkParams& l : model.links) {
-      links.push_back({{"d", l.d},
-                       {"a", l.a},
-                       {"alpha", l.alpha},
-                       {"theta_offset", l.theta_offset},
+    for (int k = 0; k < n; ++k) {
+      const DhParams& dh = model.dh[static_cast<std::size_t>(k)];
+      const Link& l = model.links[static_cast<std::size_t>(k)];
+      links.push_back({{"d", dh.d},
+                       {"a", dh.a},
+                       {"alpha", dh.alpha},
+                       {"theta_offset", dh.theta_offset},
                        {"mass", l.mass},
                        {"com", {l.com.x(), l.com.y(), l.com.z()}},
                        {"inertia",

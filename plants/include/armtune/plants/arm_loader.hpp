@@ -9,11 +9,16 @@
 
 namespace armtune {
 
-// Reads an arm from a node holding `name`, `gravity`, `[[link]]` (d, a, alpha, theta_offset,
-// mass, com[3], inertia[6] = Ixx, Iyy, Izz, Ixy, Ixz, Iyz about the CoM in frame i),
-// `[limits]` (effort, velocity), `[friction]` and optional `armature`. Any number of links
-// >= 1. Throws ConfigError naming file, key and what is allowed.
+// Reads an arm from a node holding `name`, `gravity`, `[[link]]` (a standard DH table, dh.hpp:
+// d, a, alpha, theta_offset, mass, com[3], inertia[6] = Ixx, Iyy, Izz, Ixy, Ixz, Iyz about the
+// CoM in frame i), `[limits]` (effort, velocity, optional position_lower/position_upper),
+// `[friction]` and optional `armature`. Any number of links >= 1. Throws ConfigError naming
+// file, key and what is allowed.
 ArmModel read_arm(const ConfigNode& node);
+
+// Reads a [friction] table (coulomb, viscous, smoothing; optional static, stribeck,
+// stribeck_velocity) for n joints.
+FrictionParams read_friction(const ConfigNode& node, int n);
 
 // Loads and validates a whole arm file (unknown keys rejected). `overrides`: --set values.
 ArmModel load_arm(const std::string& path, const std::vector<std::string>& overrides = {});

@@ -1,33 +1,83 @@
-// Arm description: an immutable serial-chain model in standard Denavit–Hartenberg form
-// (SPEC §1). Algorithms (dynamics.hpp) are free functions on (ArmModel, ArmData).
+// Arm description: an immutable serial-chain model of revolute joints placed by general rigid
+// transforms (method.md §1.2, Pinocchio's placement model). Algorithms (dynamics.hpp) are free
+// functions on (ArmModel, ArmData). A DH table (dh.hpp) and a URDF (readers/urdf_reader.hpp)
+// are two ways to build one.
+//
+// Frames, for joint/link k = 0..n-1:
+//   joint frame J_k = L_{k-1} · joints[k].placement        (L_{-1} = the base frame)
+//   link frame  L_k = J_k · Rot(joints[k].axis, q_k + joints[k].offset)
+//   inertial frame of link k = L_k · links[k].inertial_frame
+//   tip frame = L_{n-1} · tip
+// Link k's mass properties (mass, CoM, inertia about the CoM) are given in its inertial frame,
+// which is fixed in the link frame (URDF's <inertial><origin>; a DH table's frame i).
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 namespace armtune {
 
-// One link of a serial arm, standard DH convention: frame i follows frame i-1 by
-//   Rot_z(theta_i + theta_offset) · Trans_z(d) · Trans_x(a) · Rot_x(alpha);
-// joint i is revolute about z_{i-1}. Mass properties are of link i, in frame i.
-struct LinkParams {
+// How a rotation matrix is structured, so that forward kinematics applies it with exactly the
+// operations it needs (method.md §1.2): the identity, an elementary rotation about a frame axis
+// (cos/sin read from the matrix), or a general rotation. make_placement() picks the most special
+// kind; a builder may choose a more general one that still fits (general always fits, x/y/z fit
+// the identity too): the DH builder keeps x for alpha = 0 so that forward kinematics repeats the
+// DH recursion's operations exactly.
+enum class RotationKind { identity, x, y, z, general };
+
+// A rigid transform from a parent frame to a child frame.
+struct Placement {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // columns: child axes in parent coordinates
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();   // child origin in parent coordinates, m
+  RotationKind kind = RotationKind::identity;              // structure of `rotation`
+};
+
+// A placement with its rotation classified exactly (no tolerance): `rotation` must be a rotation
+// matrix (orthonormal to 1e-9, det +1); throws std::invalid_argument otherwise.
+Placement make_placement(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation);
+
+// The kind of `rotation` (exact structure only; RotationKind::general when unstructured).
+RotationKind rotation_kind(const Eigen::Matrix3d& rotation);
+
+// A revolute joint. Its axis kind is x, y or z when `axis` is exactly that unit vector
+// (Pinocchio's RX/RY/RZ joints), else general (RevoluteUnaligned).
+struct Joint {
+  std::string name;
+  Placement placement;                              // joint frame in the parent link's frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit rotation axis, joint frame
+  RotationKind axis_kind = RotationKind::z;         // x, y, z or general (never identity)
+  double offset = 0.0;                              // rad, added to q_k (a DH theta_offset; 0 from a URDF)
+};
+
+// The joint for `axis` (normalised; throws std::invalid_argument for a zero or non-finite axis),
+// with axis_kind classified exactly.
+Joint make_joint(const std::string& name, const Placement& placement, const Eigen::Vector3d& axis, double offset = 0.0);
+
+// The rigid body a joint moves.
+struct Link {
+  std::string name;
+  double mass = 0.0;                                  // kg, > 0
+  Placement inertial_frame;                           // inertial frame in the link frame
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      // centre of mass in the inertial frame, m
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the CoM, inertial-frame axes, kg·m²
+};
+
+// One row of a standard DH table, kept for reports when the placements were built from one
+// (dh.hpp); the algorithms never read it.
+struct DhParams {
   double d = 0.0;             // m
   double a = 0.0;             // m
   double alpha = 0.0;         // rad
-  double theta_offset = 0.0;  // rad, added to the joint angle
-  double mass = 0.0;          // kg, > 0
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();       // m, centre of mass in frame i
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // kg·m², about the CoM, axes of frame i
+  double theta_offset = 0.0;  // rad
 };
 
 // Plant-side joint friction, F(dq) = Fc ⊙ tanh(dq/eps) + Fv ⊙ dq
 //   [+ (Fs − Fc) ⊙ exp(−(dq/vs)²) ⊙ tanh(dq/eps) when stribeck]. All vectors n, N·m or N·m·s/rad.
 struct FrictionParams {
-  Eigen::VectorXd coulomb;   // Fc, N·m
-  Eigen::VectorXd viscous;   // Fv, N·m·s/rad
-  Eigen::VectorXd static_;   // Fs, N·m (used when stribeck)
+  Eigen::VectorXd coulomb;          // Fc, N·m
+  Eigen::VectorXd viscous;          // Fv, N·m·s/rad
+  Eigen::VectorXd static_;          // Fs, N·m (used when stribeck)
   double stribeck_velocity = 0.01;  // vs, rad/s
   double smoothing = 1e-3;          // eps, rad/s
   bool stribeck = false;
@@ -35,21 +85,32 @@ struct FrictionParams {
 
 struct ArmModel {
   std::string name;
-  std::vector<LinkParams> links;
+  std::string source;         // where it was read from (file name), for reports; may be empty
+  std::vector<Joint> joints;  // n
+  std::vector<Link> links;    // n, links[k] is moved by joints[k]
+  Placement tip;              // tip (flange) frame in the last link's frame
+  std::vector<DhParams> dh;   // the DH table the placements came from (n), or empty
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  // m/s², base frame
-  Eigen::VectorXd effort_limit;    // N·m (n)
-  Eigen::VectorXd velocity_limit;  // rad/s (n)
-  Eigen::VectorXd armature;        // kg·m² added to M's diagonal (n), default 0
+  Eigen::VectorXd effort_limit;                            // N·m (n)
+  Eigen::VectorXd velocity_limit;                          // rad/s (n)
+  Eigen::VectorXd position_lower;                          // rad (n), −inf = none (stored for exports, not enforced)
+  Eigen::VectorXd position_upper;                          // rad (n), +inf = none
+  Eigen::VectorXd armature;                                // kg·m² added to M's diagonal (n), default 0
   FrictionParams friction;
 
-  int dof() const { return static_cast<int>(links.size()); }
+  int dof() const { return static_cast<int>(joints.size()); }
 };
 
-// Perturbation of a model (SPEC §1 "nominal vs true"): per-link factors on mass and on the
-// inertia tensor, and CoM offsets (m, frame i) added to the nominal CoM.
+// Checks what the algorithms rely on: as many links as joints (>= 1), every placement's kind
+// fitting its rotation, unit joint axes matching their kinds, a DH table of 0 or n rows.
+// Throws std::invalid_argument naming the first problem.
+void check_structure(const ArmModel& model);
+
+// Perturbation of a model (method.md §1.3 "nominal vs true"): per-link factors on mass and on the
+// inertia tensor, and CoM offsets (m, link k's inertial frame) added to the nominal CoM.
 struct Perturbation {
-  Eigen::VectorXd mass_factor;     // (n), 1 = nominal
-  Eigen::VectorXd inertia_factor;  // (n)
+  Eigen::VectorXd mass_factor;              // (n), 1 = nominal
+  Eigen::VectorXd inertia_factor;           // (n)
   std::vector<Eigen::Vector3d> com_offset;  // (n) or empty
 };
 

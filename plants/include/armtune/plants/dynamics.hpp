@@ -1,14 +1,15 @@
-// Analytic rigid-body dynamics of a serial arm in standard DH form (SPEC §1):
+// Analytic rigid-body dynamics of a serial arm of revolute joints (method.md §1.4):
 //   M(q) ddq + C(q,dq) dq + G(q) = tau
 // Free functions on (ArmModel, ArmData): recursive Newton–Euler (RNEA), composite rigid body
 // (CRBA), the Christoffel Coriolis matrix and its product with a vector, gravity, and forward
-// dynamics. All quantities are computed in base coordinates; link k's mass properties are
-// given in its DH frame (ArmModel) and rotated once per call by forward_kinematics.
+// dynamics. All quantities are computed in base coordinates: forward_kinematics places the
+// frames from the joint placements (arm_model.hpp) and rotates each link's inertia once per
+// call; the other algorithms only read its outputs (joint axes and origins, CoMs, world
+// inertias, the next joint's origin).
 //
 // Conventions used throughout (n = model.dof()):
-//   - links and joints are numbered k = 0..n-1 here; link k is "link k+1" of the DH table and
-//     its frame is DH frame k+1; joint k rotates link k about the z axis of the previous frame
-//     (DH frame k, the base frame for k = 0).
+//   - joints and links are numbered k = 0..n-1; joint k turns link k about its axis through
+//     the origin of its joint frame J_k (for a DH table: z_k of DH frame k, link k = DH link k+1).
 //   - q: joint positions, rad (n); dq: joint rates, rad/s (n); ddq: joint accelerations,
 //     rad/s² (n); tau: joint torques, N·m (n). All are taken by Eigen::Ref: pass a VectorXd
 //     (or a contiguous block) — an expression would be evaluated into a temporary that allocates.
@@ -22,29 +23,29 @@
 // (e.g. nominal and perturbed arm). It is not thread-safe: one workspace per thread.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <vector>
 
 #include "armtune/plants/arm_model.hpp"
 
 namespace armtune {
 
 struct ArmData {
-  // Sizes everything for model.dof() (>= 1). Throws std::invalid_argument for an empty model or
-  // an armature vector whose size is neither 0 nor n.
+  // Sizes everything for model.dof() (>= 1). Throws std::invalid_argument for an empty model, a
+  // model check_structure() rejects, or an armature vector whose size is neither 0 nor n.
   explicit ArmData(const ArmModel& model);
 
   int n = 0;  // dof
 
   // --- Forward kinematics (written by forward_kinematics and by every algorithm below) ---
-  // Base coordinates, index k = 0..n-1 (link k = DH link k+1).
-  std::vector<Eigen::Matrix3d> rotation;       // axes of DH frame k+1 in base (columns x,y,z)
-  std::vector<Eigen::Vector3d> origin;         // origin of DH frame k+1, m
+  // Base coordinates, index k = 0..n-1 (for a DH table the frames named are DH frames).
+  std::vector<Eigen::Matrix3d> rotation;       // axes of link k's inertial frame (DH frame k+1), columns x,y,z
+  std::vector<Eigen::Vector3d> origin;         // origin of joint frame k+1 (the tip frame for k = n-1):
+                                               // a point of link k on joint k+1's axis (DH frame k+1), m
   std::vector<Eigen::Vector3d> com;            // centre of mass of link k, m
   std::vector<Eigen::Vector3d> joint_axis;     // unit axis of joint k (z of DH frame k)
-  std::vector<Eigen::Vector3d> joint_origin;   // origin of DH frame k, a point on joint k's axis, m
+  std::vector<Eigen::Vector3d> joint_origin;   // origin of joint frame k, a point on joint k's axis, m
   std::vector<Eigen::Matrix3d> inertia_world;  // link k's inertia about its CoM, base axes, kg·m²
 
   // --- Outputs ---
@@ -59,16 +60,15 @@ struct ArmData {
                          // (n×n); the strict upper triangle is not written
 
   // --- Temporaries ---
-  std::vector<Eigen::Vector3d> force;   // Newton–Euler: net force on link k, N
-  std::vector<Eigen::Vector3d> moment;  // Newton–Euler: net moment of link k about the base origin, N·m
+  std::vector<Eigen::Vector3d> force;         // Newton–Euler: net force on link k, N
+  std::vector<Eigen::Vector3d> moment;        // Newton–Euler: net moment of link k about the base origin, N·m
   std::vector<Eigen::Vector3d> plucker;       // joint_origin × joint_axis (moment of joint k's line), m
   std::vector<Eigen::Matrix3d> comp_inertia;  // CRBA: subtree k's inertia about the base origin, kg·m²
   std::vector<Eigen::Vector3d> comp_first;    // CRBA: subtree k's first moment Σ m c, kg·m
   std::vector<double> comp_mass;              // CRBA: subtree k's mass, kg
-  std::vector<double> cos_alpha, sin_alpha, alpha_cached;  // cached DH twist trigonometry
-  Eigen::VectorXd ldlt_inv_d;  // forward_dynamics: 1 / D_kk (n)
-  Eigen::VectorXd unit;  // coriolis_matrix: unit rate vector (n)
-  Eigen::VectorXd zero;  // zeros (n)
+  Eigen::VectorXd ldlt_inv_d;                 // forward_dynamics: 1 / D_kk (n)
+  Eigen::VectorXd unit;                       // coriolis_matrix: unit rate vector (n)
+  Eigen::VectorXd zero;                       // zeros (n)
 };
 
 // Link frames, CoMs, joint axes and world inertias for q (rad, n) into data (see ArmData).
@@ -83,22 +83,19 @@ const Eigen::VectorXd& inverse_dynamics(const ArmModel& model, ArmData& data,
 
 // Joint-space inertia M(q) by CRBA, kg·m² (n×n), exactly symmetric, armature on the diagonal.
 // q rad (n). -> data.M
-const Eigen::MatrixXd& mass_matrix(const ArmModel& model, ArmData& data,
-                                   const Eigen::Ref<const Eigen::VectorXd>& q);
+const Eigen::MatrixXd& mass_matrix(const ArmModel& model, ArmData& data, const Eigen::Ref<const Eigen::VectorXd>& q);
 
 // The Coriolis/centrifugal matrix C(q,dq) of the Christoffel symbols of the first kind,
 //   C_kj = Σ_i ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) dq_i,
 // so Ṁ − 2C is skew-symmetric and C(q,dq) v = C(q,v) dq. N·m·s/rad (n×n); column j is
 // coriolis_times(q, dq, e_j). q rad (n), dq rad/s (n). -> data.C
-const Eigen::MatrixXd& coriolis_matrix(const ArmModel& model, ArmData& data,
-                                       const Eigen::Ref<const Eigen::VectorXd>& q,
+const Eigen::MatrixXd& coriolis_matrix(const ArmModel& model, ArmData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                                        const Eigen::Ref<const Eigen::VectorXd>& dq);
 
 // C(q,dq) v for any v (rad/s, n) without forming C: a Newton–Euler pass with two rates (dq
 // drives the frames, v the bodies) whose rotational term is symmetrised so that the result is
 // the Christoffel product above. N·m (n). q rad (n), dq rad/s (n). -> data.cv
-const Eigen::VectorXd& coriolis_times(const ArmModel& model, ArmData& data,
-                                      const Eigen::Ref<const Eigen::VectorXd>& q,
+const Eigen::VectorXd& coriolis_times(const ArmModel& model, ArmData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                                       const Eigen::Ref<const Eigen::VectorXd>& dq,
                                       const Eigen::Ref<const Eigen::VectorXd>& v);
 
@@ -115,8 +112,7 @@ const Eigen::VectorXd& inverse_dynamics_two_rate(const ArmModel& model, ArmData&
                                                  const Eigen::Ref<const Eigen::VectorXd>& a);
 
 // Gravity torque G(q) = ∂U/∂q, N·m (n), from model.gravity. q rad (n). -> data.g
-const Eigen::VectorXd& gravity(const ArmModel& model, ArmData& data,
-                               const Eigen::Ref<const Eigen::VectorXd>& q);
+const Eigen::VectorXd& gravity(const ArmModel& model, ArmData& data, const Eigen::Ref<const Eigen::VectorXd>& q);
 
 // Forward dynamics ddq = M(q)⁻¹ (tau − C(q,dq) dq − G(q)), rad/s² (n), by one RNEA (bias), CRBA
 // (both on one forward-kinematics pass) and an LDLᵀ factorisation kept in data.ldlt (unrolled

@@ -1,15 +1,17 @@
-// The Open Dynamics Engine plant (SPEC §1, plant `ode`): the arm's links as ODE rigid bodies
+// The Open Dynamics Engine plant (method.md §1.6, plant `ode`): the arm's links as ODE rigid bodies
 // joined by hinges, stepped with ODE's big-matrix stepper dWorldStep. It is the independent
 // multibody counterpart of the joint-space AnalyticPlant: it shares only the ArmModel numbers
 // and external_torque() (friction + disturbance), never the joint-space algorithms.
 //
-// Mapping (SPEC §1 conventions, standard DH):
-// - body i (link i) has its origin at link i's centre of mass and its axes parallel to DH
-//   frame i, so the body-frame inertia is exactly LinkParams::inertia and the body rotation is
-//   the DH rotation R_0i(q); the base frame 0 is ODE's world frame (gravity = model.gravity);
+// Mapping (the placement model of arm_model.hpp):
+// - body i (link i) has its origin at link i's centre of mass and its axes parallel to link i's
+//   inertial frame, so the body-frame inertia is exactly Link::inertia and the body rotation is
+//   that frame's rotation at q (for a DH table: DH frame i); the base frame is ODE's world frame
+//   (gravity = model.gravity);
 // - hinge i joins body i (ODE body1) to body i-1 (body2; the static world for i = 1), anchor at
-//   the origin of frame i-1, axis z_{i-1}; dJointAddHingeTorque(+τ) turns body i positively
-//   about z_{i-1}, so hinge angle/rate/torque all carry the DH sign of joint i.
+//   the origin of joint frame J_i, axis = joint i's axis in world coordinates;
+//   dJointAddHingeTorque(+τ) turns body i positively about it, so hinge angle/rate/torque all
+//   carry the sign of joint i.
 // - q_i = q_i(reset) + unwrapped hinge angle (ODE reports it wrapped to (−π, π]; consecutive
 //   readings are unwrapped, so q stays continuous over any number of turns).
 // Numerics: gyroscopic term on for every body (off is ~33× worse, NOTES.md), ERP = 0.2 and
@@ -74,8 +76,8 @@ class OdePlant final : public Plant {
 
   // q: rad (n), dq: rad/s (n), t0: s. Places the bodies by forward kinematics at q, gives them
   // the rigid-body velocities implied by dq and re-anchors the hinges there.
-  void reset(const Eigen::Ref<const Eigen::VectorXd>& q,
-             const Eigen::Ref<const Eigen::VectorXd>& dq, double t0 = 0.0) override;
+  void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq,
+             double t0 = 0.0) override;
   // tau: N·m (n), held over `period` s, which must be a whole number (≥ 1) of steps h.
   // Each step applies tau − external_torque(t, dq) to the hinges, then dWorldStep(h).
   // Allocates nothing, neither through operator new nor through ODE's dAlloc (the constructor
@@ -89,7 +91,7 @@ class OdePlant final : public Plant {
 
   double step() const { return h_; }  // internal step h, s
   // World pose of body i (0-based link index): position of link i's CoM, m (3), and rotation
-  // matrix (3×3) whose columns are frame i's axes in base coordinates. For tests and tools.
+  // matrix (3×3) whose columns are its inertial frame's axes in base coordinates. For tests and tools.
   Eigen::Vector3d body_position(int i) const;
   Eigen::Matrix3d body_rotation(int i) const;
   // World velocities of body i: of link i's CoM, m/s (3), and angular, rad/s (3).
