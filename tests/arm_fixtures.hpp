@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "armtune/plants/arm_model.hpp"
@@ -88,6 +89,66 @@ inline ArmModel random_arm(int n, unsigned seed) {
   m.name = "random";
   m.effort_limit = Eigen::VectorXd::Constant(n, 50.0);
   m.velocity_limit = Eigen::VectorXd::Constant(n, 3.0);
+  m.armature = Eigen::VectorXd::Zero(n);
+  m.friction.coulomb = Eigen::VectorXd::Constant(n, 0.1);
+  m.friction.viscous = Eigen::VectorXd::Constant(n, 0.05);
+  m.friction.static_ = Eigen::VectorXd::Constant(n, 0.15);
+  return m;
+}
+
+// A uniformly random rotation (from a normalised random quaternion).
+inline Eigen::Matrix3d random_rotation(std::mt19937& gen) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  return Eigen::Quaterniond(Eigen::Vector4d(g(gen), g(gen), g(gen), g(gen)).normalized()).toRotationMatrix();
+}
+
+// A random SPD inertia tensor about the CoM whose principal moments satisfy the triangle
+// inequality, in random principal axes.
+inline Eigen::Matrix3d random_inertia(std::mt19937& gen) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double a1 = 0.002 + 0.001 * u(gen), a2 = 0.002 + 0.001 * u(gen);
+  const double a3 = std::abs(a1 - a2) + (a1 + a2 - std::abs(a1 - a2)) * 0.5 * (1.0 + u(gen)) * 0.99;
+  const Eigen::Matrix3d R = random_rotation(gen);
+  return R * Eigen::Vector3d(a1, a2, a3).asDiagonal() * R.transpose();
+}
+
+// A random serial arm that no DH table describes: joint placements cycle through the identity,
+// elementary x/y/z rotations and general rotations (with random translations up to 0.2 m),
+// axes through x, y, z, −z and unaligned unit vectors, every link has a rotated and shifted
+// inertial frame, and the tip frame is a general transform.
+inline ArmModel random_placed_arm(int n, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto translation = [&](double scale) { return Eigen::Vector3d(scale * u(gen), scale * u(gen), scale * u(gen)); };
+  ArmModel m;
+  m.name = "placed";
+  for (int k = 0; k < n; ++k) {
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    const int kind = (k + static_cast<int>(seed)) % 5;
+    if (kind >= 1 && kind <= 3) R = Eigen::AngleAxisd(2.0 * u(gen), Eigen::Vector3d::Unit(kind - 1)).toRotationMatrix();
+    if (kind == 4) R = random_rotation(gen);
+    Eigen::Vector3d axis;
+    switch ((k + 2 * static_cast<int>(seed)) % 5) {
+      case 0: axis = Eigen::Vector3d::UnitX(); break;
+      case 1: axis = Eigen::Vector3d::UnitY(); break;
+      case 2: axis = Eigen::Vector3d::UnitZ(); break;
+      case 3: axis = -Eigen::Vector3d::UnitZ(); break;
+      default: axis = Eigen::Vector3d(u(gen), u(gen), u(gen)); break;
+    }
+    m.joints.push_back(make_joint("j" + std::to_string(k + 1), make_placement(R, translation(0.2)), axis, 0.3 * u(gen)));
+    Link l;
+    l.name = "l" + std::to_string(k + 1);
+    l.mass = 1.6 + 1.4 * u(gen);
+    l.inertial_frame = make_placement(random_rotation(gen), translation(0.05));
+    l.com = translation(0.05);
+    l.inertia = random_inertia(gen);
+    m.links.push_back(l);
+  }
+  m.tip = make_placement(random_rotation(gen), translation(0.1));
+  m.effort_limit = Eigen::VectorXd::Constant(n, 50.0);
+  m.velocity_limit = Eigen::VectorXd::Constant(n, 3.0);
+  m.position_lower = Eigen::VectorXd::Constant(n, -3.0);
+  m.position_upper = Eigen::VectorXd::Constant(n, 3.0);
   m.armature = Eigen::VectorXd::Zero(n);
   m.friction.coulomb = Eigen::VectorXd::Constant(n, 0.1);
   m.friction.viscous = Eigen::VectorXd::Constant(n, 0.05);

@@ -1,6 +1,7 @@
-// Tests of the analytic rigid-body dynamics (SPEC §1) against invariants, finite differences of
-// an independent forward kinematics written here with 4×4 homogeneous DH transforms, and the
-// closed form of a one-link pendulum.
+// Tests of the analytic rigid-body dynamics (method.md §1.4) against invariants, finite
+// differences of an independent forward kinematics written here with Eigen transforms of the
+// placements (the DH builder and FK itself: test_plants_placements.cpp), and the closed form of a
+// one-link pendulum; on DH arms and on arms with general placements.
 // This TU only: set_is_malloc_allowed(false) then traps Eigen allocations made in inline code here
 // (it acts through eigen_assert, so only in builds without NDEBUG). The library is compiled
 // without it, so the counter of alloc_counter.hpp (malloc family and operator new) counts every
@@ -28,34 +29,32 @@ namespace armtune {
 namespace {
 
 using Eigen::Matrix3d;
-using Eigen::Matrix4d;
 using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// ---- independent forward kinematics: products of homogeneous DH matrices ----
+// ---- independent forward kinematics: Eigen transforms of the placements, AngleAxis motions ----
 struct Pose {
-  std::vector<Matrix4d> T;    // base → DH frame k+1
-  std::vector<Vector3d> com;  // CoM of link k, base
+  std::vector<Eigen::Isometry3d> T;  // base → link k's inertial frame
+  std::vector<Vector3d> com;         // CoM of link k, base
 };
 
-Pose dh_pose(const ArmModel& m, const VectorXd& q) {
+Pose chain_pose(const ArmModel& m, const VectorXd& q) {
+  const auto iso = [](const Placement& p) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = p.rotation;
+    T.translation() = p.translation;
+    return T;
+  };
   Pose p;
-  Matrix4d T = Matrix4d::Identity();
+  Eigen::Isometry3d L = Eigen::Isometry3d::Identity();
   for (int k = 0; k < m.dof(); ++k) {
-    const DhParams& l = m.dh[k];
-    const double th = q[k] + l.theta_offset;
-    Matrix4d rz = Matrix4d::Identity(), tz = Matrix4d::Identity(), tx = Matrix4d::Identity(),
-             rx = Matrix4d::Identity();
-    rz.topLeftCorner<2, 2>() << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
-    tz(2, 3) = l.d;
-    tx(0, 3) = l.a;
-    rx.block<2, 2>(1, 1) << std::cos(l.alpha), -std::sin(l.alpha), std::sin(l.alpha), std::cos(l.alpha);
-    T = T * rz * tz * tx * rx;
-    p.T.push_back(T);
-    p.com.push_back(T.topLeftCorner<3, 3>() * m.links[k].com + T.topRightCorner<3, 1>());
+    const Joint& j = m.joints[k];
+    L = L * iso(j.placement) * Eigen::Isometry3d(Eigen::AngleAxisd(q[k] + j.offset, j.axis));
+    p.T.push_back(L * iso(m.links[k].inertial_frame));
+    p.com.push_back(p.T.back() * m.links[k].com);
   }
   return p;
 }
@@ -64,12 +63,12 @@ Pose dh_pose(const ArmModel& m, const VectorXd& q) {
 // the independent kinematics along dq.
 double kinetic_energy_fd(const ArmModel& m, const VectorXd& q, const VectorXd& dq) {
   const double eps = 1e-6;
-  const Pose p0 = dh_pose(m, q), pp = dh_pose(m, q + eps * dq), pm = dh_pose(m, q - eps * dq);
+  const Pose p0 = chain_pose(m, q), pp = chain_pose(m, q + eps * dq), pm = chain_pose(m, q - eps * dq);
   double T = 0.0;
   for (int k = 0; k < m.dof(); ++k) {
     const Vector3d vc = (pp.com[k] - pm.com[k]) / (2 * eps);
-    const Matrix3d R = p0.T[k].topLeftCorner<3, 3>();
-    const Matrix3d Rdot = (pp.T[k].topLeftCorner<3, 3>() - pm.T[k].topLeftCorner<3, 3>()) / (2 * eps);
+    const Matrix3d R = p0.T[k].linear();
+    const Matrix3d Rdot = (pp.T[k].linear() - pm.T[k].linear()) / (2 * eps);
     const Matrix3d W = Rdot * R.transpose();  // [ω]×
     const Vector3d w(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
     const Matrix3d Iw = R * m.links[k].inertia * R.transpose();
@@ -79,7 +78,7 @@ double kinetic_energy_fd(const ArmModel& m, const VectorXd& q, const VectorXd& d
 }
 
 double potential_energy(const ArmModel& m, const VectorXd& q) {
-  const Pose p = dh_pose(m, q);
+  const Pose p = chain_pose(m, q);
   double U = 0.0;
   for (int k = 0; k < m.dof(); ++k) U -= m.links[k].mass * m.gravity.dot(p.com[k]);
   return U;
@@ -95,6 +94,8 @@ std::vector<ArmModel> test_arms() {
   ur3b.armature << 0.02, 0.02, 0.01, 0.003, 0.003, 0.001;
   ur3b.gravity = Vector3d(1.0, -2.0, -9.5);
   arms.push_back(ur3b);
+  // arms no DH table describes: general placements, axes and inertial frames
+  for (unsigned s : {1u, 2u, 3u}) arms.push_back(test::random_placed_arm(static_cast<int>(2 + 2 * s), s));
   return arms;
 }
 
@@ -106,26 +107,6 @@ VectorXd random_vector(std::mt19937& gen, int n, double scale) {
 }
 
 constexpr int kSamples = 8;
-
-TEST(Dynamics, ForwardKinematicsMatchesHomogeneousTransforms) {
-  std::mt19937 gen(1);
-  for (const ArmModel& m : test_arms()) {
-    ArmData d(m);
-    for (int s = 0; s < kSamples; ++s) {
-      const VectorXd q = random_vector(gen, m.dof(), kPi);
-      forward_kinematics(m, d, q);
-      const Pose p = dh_pose(m, q);
-      for (int k = 0; k < m.dof(); ++k) {
-        EXPECT_LT((d.rotation[k] - p.T[k].topLeftCorner<3, 3>()).norm(), 1e-13);
-        EXPECT_LT((d.origin[k] - p.T[k].topRightCorner<3, 1>()).norm(), 1e-13);
-        EXPECT_LT((d.com[k] - p.com[k]).norm(), 1e-13);
-        const Matrix4d prev = k == 0 ? Matrix4d::Identity() : p.T[k - 1];
-        EXPECT_LT((d.joint_axis[k] - prev.block<3, 1>(0, 2)).norm(), 1e-13);
-        EXPECT_LT((d.joint_origin[k] - prev.topRightCorner<3, 1>()).norm(), 1e-13);
-      }
-    }
-  }
-}
 
 TEST(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
   std::mt19937 gen(2);

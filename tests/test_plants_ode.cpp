@@ -173,7 +173,7 @@ TEST(OdePlant, PendulumPeriodMatchesClosedForm) {
 }
 
 TEST(OdePlant, BodiesFollowForwardKinematicsAndCarryTheJointRates) {
-  for (const ArmModel& model : {test::ur3_nominal(), test::random_arm(5, 7u)}) {
+  for (const ArmModel& model : {test::ur3_nominal(), test::random_arm(5, 7u), test::random_placed_arm(5, 3u)}) {
     const int n = model.dof();
     OdePlant plant(model, PlantLoads{}, 1e-4);
     ArmData data(model);
