@@ -61,6 +61,22 @@ inline ArmModel ur3_nominal() {
   return m;
 }
 
+// A random rotation (a normalised quaternion of uniform components).
+inline Eigen::Matrix3d random_rotation(std::mt19937& gen) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  return Eigen::Quaterniond(Eigen::Vector4d(u(gen), u(gen), u(gen), u(gen)).normalized()).toRotationMatrix();
+}
+
+// A random SPD inertia tensor about the CoM whose principal moments satisfy the triangle
+// inequality, in random principal axes.
+inline Eigen::Matrix3d random_inertia(std::mt19937& gen) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double a1 = 0.002 + 0.001 * u(gen), a2 = 0.002 + 0.001 * u(gen);
+  const double a3 = std::abs(a1 - a2) + (a1 + a2 - std::abs(a1 - a2)) * 0.5 * (1.0 + u(gen)) * 0.99;
+  const Eigen::Matrix3d R = random_rotation(gen);
+  return R * Eigen::Vector3d(a1, a2, a3).asDiagonal() * R.transpose();
+}
+
 // A random serial arm with n links: DH lengths up to 0.3 m, twists from {0, ±pi/2} and random,
 // masses 0.2..3 kg, CoMs within 0.1 m, inertias SPD from random rotations of random
 // principal moments that satisfy the triangle inequality.
@@ -78,11 +94,7 @@ inline ArmModel random_arm(int n, unsigned seed) {
     l.theta_offset = 0.5 * u(gen);
     l.mass = 1.6 + 1.4 * u(gen);
     l.com = Eigen::Vector3d(0.1 * u(gen), 0.1 * u(gen), 0.1 * u(gen));
-    const double a1 = 0.002 + 0.001 * u(gen), a2 = 0.002 + 0.001 * u(gen);
-    const double a3 = std::abs(a1 - a2) + (a1 + a2 - std::abs(a1 - a2)) * 0.5 * (1.0 + u(gen)) * 0.99;
-    Eigen::Matrix3d R =
-        Eigen::Quaterniond(Eigen::Vector4d(u(gen), u(gen), u(gen), u(gen)).normalized()).toRotationMatrix();
-    l.inertia = R * Eigen::Vector3d(a1, a2, a3).asDiagonal() * R.transpose();
+    l.inertia = random_inertia(gen);
     table.push_back(l);
   }
   ArmModel m = dh_arm(table);
@@ -94,22 +106,6 @@ inline ArmModel random_arm(int n, unsigned seed) {
   m.friction.viscous = Eigen::VectorXd::Constant(n, 0.05);
   m.friction.static_ = Eigen::VectorXd::Constant(n, 0.15);
   return m;
-}
-
-// A uniformly random rotation (from a normalised random quaternion).
-inline Eigen::Matrix3d random_rotation(std::mt19937& gen) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  return Eigen::Quaterniond(Eigen::Vector4d(g(gen), g(gen), g(gen), g(gen)).normalized()).toRotationMatrix();
-}
-
-// A random SPD inertia tensor about the CoM whose principal moments satisfy the triangle
-// inequality, in random principal axes.
-inline Eigen::Matrix3d random_inertia(std::mt19937& gen) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double a1 = 0.002 + 0.001 * u(gen), a2 = 0.002 + 0.001 * u(gen);
-  const double a3 = std::abs(a1 - a2) + (a1 + a2 - std::abs(a1 - a2)) * 0.5 * (1.0 + u(gen)) * 0.99;
-  const Eigen::Matrix3d R = random_rotation(gen);
-  return R * Eigen::Vector3d(a1, a2, a3).asDiagonal() * R.transpose();
 }
 
 // A random serial arm that no DH table describes: joint placements cycle through the identity,
