@@ -61,6 +61,14 @@ inline ArmModel ur3_nominal() {
   return m;
 }
 
+// n values uniform in (−scale, scale).
+inline Eigen::VectorXd random_vector(std::mt19937& gen, int n, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = u(gen);
+  return v;
+}
+
 // A random rotation (a normalised quaternion of uniform components).
 inline Eigen::Matrix3d random_rotation(std::mt19937& gen) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);

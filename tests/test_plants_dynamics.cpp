@@ -99,12 +99,7 @@ std::vector<ArmModel> test_arms() {
   return arms;
 }
 
-VectorXd random_vector(std::mt19937& gen, int n, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = u(gen);
-  return v;
-}
+using test::random_vector;
 
 constexpr int kSamples = 8;
 

@@ -37,12 +37,7 @@ std::vector<ArmModel> arms() {
   return out;
 }
 
-VectorXd random_vector(std::mt19937& gen, int n, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = u(gen);
-  return v;
-}
+using test::random_vector;
 
 // max |x − y| relative to the size of the terms that make up y
 double rel_error(const VectorXd& x, const VectorXd& y, double scale) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "armtune/plants/dh.hpp"
+#include "armtune/plants/readers/urdf_reader.hpp"
 
 namespace armtune {
 
@@ -81,6 +82,13 @@ FrictionParams read_friction(const ConfigNode& fr, int n) {
 }
 
 ArmModel load_arm(const std::string& path, const std::vector<std::string>& overrides) {
+  if (is_urdf_path(path)) {
+    // A URDF's --set values address its side table (urdf_reader.hpp), from an empty document.
+    auto side = ConfigDoc::parse("", path + " (side table)", overrides);
+    ArmModel m = load_urdf_arm(path, side->root());
+    side->check_unknown();
+    return m;
+  }
   auto doc = ConfigDoc::load(path, overrides);
   ArmModel m = read_arm(doc->root());
   doc->check_unknown();

@@ -46,23 +46,34 @@ int run_dynamics(const DynamicsOptions& o) {
   const Eigen::VectorXd tau = inverse_dynamics(model, data, q, dq, ddq);
   if (o.json) {
     nlohmann::json j;
-    nlohmann::json links = nlohmann::json::array();
+    // A DH arm lists its table (as before placements); any other arm its joint placements.
+    const bool dh = !model.dh.empty();
+    nlohmann::json links = nlohmann::json::array(), joints = nlohmann::json::array();
     for (int k = 0; k < n; ++k) {
-      const DhParams& dh = model.dh[static_cast<std::size_t>(k)];
       const Link& l = model.links[static_cast<std::size_t>(k)];
-      links.push_back({{"d", dh.d},
-                       {"a", dh.a},
-                       {"alpha", dh.alpha},
-                       {"theta_offset", dh.theta_offset},
-                       {"mass", l.mass},
-                       {"com", {l.com.x(), l.com.y(), l.com.z()}},
-                       {"inertia",
-                        {l.inertia(0, 0), l.inertia(1, 1), l.inertia(2, 2), l.inertia(0, 1), l.inertia(0, 2),
-                         l.inertia(1, 2)}}});
+      nlohmann::json link;
+      if (dh) {
+        const DhParams& row = model.dh[static_cast<std::size_t>(k)];
+        link = {{"d", row.d}, {"a", row.a}, {"alpha", row.alpha}, {"theta_offset", row.theta_offset}};
+      } else {
+        const Joint& jt = model.joints[static_cast<std::size_t>(k)];
+        joints.push_back({{"name", jt.name},
+                          {"origin", to_json(Eigen::VectorXd(jt.placement.translation))},
+                          {"rotation", to_json(Eigen::MatrixXd(jt.placement.rotation))},
+                          {"axis", to_json(Eigen::VectorXd(jt.axis))},
+                          {"offset", jt.offset}});
+        link["name"] = l.name;
+      }
+      link["mass"] = l.mass;
+      link["com"] = {l.com.x(), l.com.y(), l.com.z()};
+      link["inertia"] = {l.inertia(0, 0), l.inertia(1, 1), l.inertia(2, 2), l.inertia(0, 1), l.inertia(0, 2),
+                         l.inertia(1, 2)};
+      links.push_back(link);
     }
     j["model"] = {{"name", model.name},
                   {"gravity", {model.gravity.x(), model.gravity.y(), model.gravity.z()}},
                   {"links", links}};
+    if (!dh) j["model"]["joints"] = joints;
     j["q"] = to_json(q);
     j["dq"] = to_json(dq);
     j["ddq"] = to_json(ddq);
@@ -90,7 +101,7 @@ int run_dynamics(const DynamicsOptions& o) {
 void register_dynamics(Registry& r) {
   auto o = std::make_shared<DynamicsOptions>();
   CLI::App* sub = r.app->add_subcommand("dynamics", "Mass matrix, Coriolis and gravity terms and RNEA torque at one state");
-  sub->add_option("--arm", o->arm, "Arm description (TOML), e.g. configs/arms/ur3.toml")->required();
+  sub->add_option("--arm", o->arm, "Arm description: a DH table (.toml) or a URDF (.urdf), e.g. configs/arms/ur3.toml")->required();
   sub->add_option("--q", o->q, "Joint positions, rad, comma-separated (n values)")->required();
   sub->add_option("--dq", o->dq, "Joint rates, rad/s, comma-separated (default 0)");
   sub->add_option("--ddq", o->ddq, "Joint accelerations, rad/s^2, for tau = RNEA(q, dq, ddq) (default 0)");

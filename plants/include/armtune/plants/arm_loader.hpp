@@ -20,7 +20,9 @@ ArmModel read_arm(const ConfigNode& node);
 // stribeck_velocity) for n joints.
 FrictionParams read_friction(const ConfigNode& node, int n);
 
-// Loads and validates a whole arm file (unknown keys rejected). `overrides`: --set values.
+// Loads and validates a whole arm file, chosen by extension: a DH table (.toml, read_arm; unknown
+// keys rejected) or a URDF (.urdf, readers/urdf_reader.hpp). `overrides`: --set values, keys of
+// the TOML file or of the URDF's side table.
 ArmModel load_arm(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // Checks an inertia tensor (about the CoM): symmetric, positive definite and its principal
