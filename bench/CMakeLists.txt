@@ -24,7 +24,7 @@ else()
 endif()
 
 add_library(armtune_bench_support STATIC
-  bench_support.cpp mjcf_writer.cpp raw_ode_arm.cpp)
+  bench_support.cpp raw_ode_arm.cpp)
 target_include_directories(armtune_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(armtune_bench_support PUBLIC ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(armtune_bench_support PUBLIC armtune_toolkit PkgConfig::ODE PRIVATE armtune_warnings)

@@ -1,6 +1,6 @@
 // Issues 2 and 7: one plant step and a whole 20 s computed-torque run of the paper's true UR3 in
 // every simulator — armtune's analytic plant (ode3, RK4) and ODE plant, a minimal raw-ODE model
-// (raw_ode_arm.hpp) and, when built with it, MuJoCo (RK4 and Euler, MJCF from mjcf_writer.hpp).
+// (raw_ode_arm.hpp) and, when built with it, MuJoCo (RK4 and Euler, MJCF from armtune/plants/exporters/mjcf_writer.hpp).
 // All engines get the same held torques and armtune's friction/disturbance/impact as joint
 // torques. The 20 s runs report max |Δq| against armtune's analytic RK4 run of the same loop.
 //

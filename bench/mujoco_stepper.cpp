@@ -25,7 +25,11 @@ MujocoStepper::MujocoStepper(const ArmModel& true_model, const PlantLoads& loads
   q_.setZero(n);
   dq_.setZero(n);
   ext_.setZero(n);
-  const std::string xml = arm_to_mjcf(model_, h_, integrator);
+  MjcfOptions options;
+  options.timestep = h_;
+  options.integrator = integrator;
+  options.disable_constraints = true;
+  const std::string xml = arm_to_mjcf(model_, options);
   auto vfs = std::make_unique<mjVFS>();  // ~2 MB: not on the stack
   mj_defaultVFS(vfs.get());
   const char* name = "armtune_arm.xml";

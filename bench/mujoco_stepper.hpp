@@ -1,5 +1,6 @@
 // MuJoCo 2.2 as a bench Stepper (peer benchmark of issue 7; built only when MuJoCo is found).
-// The model is arm_to_mjcf(true model) loaded from memory (a VFS); the held torque goes to
+// The model is armtune::arm_to_mjcf(true model) loaded from memory (a VFS), without joint
+// friction, limits or geoms and with contacts and constraints off; the held torque goes to
 // qfrc_applied, and friction + disturbance (armtune's external_torque) are subtracted inside
 // MuJoCo's passive-force callback, so that every RK4 stage evaluates them at its own state and
 // time — as armtune's analytic plant does.
@@ -12,7 +13,7 @@
 #include "armtune/plants/arm_model.hpp"
 #include "armtune/plants/plant.hpp"
 #include "bench_support.hpp"
-#include "mjcf_writer.hpp"
+#include "armtune/plants/exporters/mjcf_writer.hpp"
 
 struct mjModel_;
 struct mjData_;

@@ -23,16 +23,11 @@ struct Frame {
   Eigen::Vector3d o = Eigen::Vector3d::Zero();
 };
 
-// frame k = frame k-1 · Rz(q + offset) Tz(d) Tx(a) Rx(alpha)
-Frame next_frame(const Frame& f, const LinkParams& l, double q) {
-  const double th = q + l.theta_offset;
-  Eigen::Matrix3d Rz, Rx;
-  Rz << std::cos(th), -std::sin(th), 0, std::sin(th), std::cos(th), 0, 0, 0, 1;
-  Rx << 1, 0, 0, 0, std::cos(l.alpha), -std::sin(l.alpha), 0, std::sin(l.alpha), std::cos(l.alpha);
-  Frame g;
-  g.o = f.o + f.R * (Rz * Eigen::Vector3d(l.a, 0.0, 0.0) + Eigen::Vector3d(0.0, 0.0, l.d));
-  g.R = f.R * Rz * Rx;
-  return g;
+Frame operator*(const Frame& f, const Placement& p) { return {f.R * p.rotation, f.o + f.R * p.translation}; }
+
+// The link frame of joint k at q from its joint frame J: J · Rot(axis, q + offset).
+Frame turned(const Frame& J, const Joint& j, double q) {
+  return {J.R * Eigen::AngleAxisd(q + j.offset, j.axis).toRotationMatrix(), J.o};
 }
 
 }  // namespace
@@ -48,7 +43,7 @@ RawOdeArm::RawOdeArm(const ArmModel& true_model, const PlantLoads& loads, double
   world_ = dWorldCreate();
   dWorldSetGravity(world_, model_.gravity.x(), model_.gravity.y(), model_.gravity.z());
   for (int k = 0; k < n; ++k) {
-    const LinkParams& l = model_.links[static_cast<std::size_t>(k)];
+    const Link& l = model_.links[static_cast<std::size_t>(k)];
     dBodyID b = dBodyCreate(world_);
     dMass mass;
     dMassSetZero(&mass);
@@ -75,21 +70,23 @@ RawOdeArm::~RawOdeArm() {
 
 void RawOdeArm::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, double t) {
   const int n = model_.dof();
-  Frame f;
-  Eigen::Vector3d w = Eigen::Vector3d::Zero();    // angular velocity of link k-1
-  Eigen::Vector3d v_o = Eigen::Vector3d::Zero();  // velocity of o_{k-1}
+  Frame J = Frame{} * model_.joints[0].placement;  // joint frame k
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();     // angular velocity of link k
+  Eigen::Vector3d v_o = Eigen::Vector3d::Zero();   // velocity of joint k's origin
   for (int k = 0; k < n; ++k) {
-    const LinkParams& l = model_.links[static_cast<std::size_t>(k)];
-    const Frame g = next_frame(f, l, q[k]);
-    const Eigen::Vector3d z = f.R.col(2);
+    const Link& l = model_.links[static_cast<std::size_t>(k)];
+    const Frame L = turned(J, model_.joints[static_cast<std::size_t>(k)], q[k]);
+    const Frame in = L * l.inertial_frame;
+    const Frame next = L * (k + 1 < n ? model_.joints[static_cast<std::size_t>(k + 1)].placement : model_.tip);
+    const Eigen::Vector3d z = J.R * model_.joints[static_cast<std::size_t>(k)].axis;
     w += dq[k] * z;
-    const Eigen::Vector3d c = g.o + g.R * l.com;
-    const Eigen::Vector3d v_c = v_o + w.cross(c - f.o);
+    const Eigen::Vector3d c = in.o + in.R * l.com;
+    const Eigen::Vector3d v_c = v_o + w.cross(c - J.o);
     dBodyID b = bodies_[static_cast<std::size_t>(k)];
     dBodySetPosition(b, c.x(), c.y(), c.z());
     dMatrix3 R;
     for (int r = 0; r < 3; ++r) {
-      for (int s = 0; s < 3; ++s) R[4 * r + s] = g.R(r, s);
+      for (int s = 0; s < 3; ++s) R[4 * r + s] = in.R(r, s);
       R[4 * r + 3] = 0.0;
     }
     dBodySetRotation(b, R);
@@ -98,10 +95,10 @@ void RawOdeArm::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, doubl
     dBodySetForce(b, 0, 0, 0);
     dBodySetTorque(b, 0, 0, 0);
     dJointID j = joints_[static_cast<std::size_t>(k)];
-    dJointSetHingeAnchor(j, f.o.x(), f.o.y(), f.o.z());
+    dJointSetHingeAnchor(j, J.o.x(), J.o.y(), J.o.z());
     dJointSetHingeAxis(j, z.x(), z.y(), z.z());
-    v_o += w.cross(g.o - f.o);
-    f = g;
+    v_o += w.cross(next.o - J.o);
+    J = next;
   }
   q0_ = q;
   q_ = q;

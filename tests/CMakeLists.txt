@@ -9,6 +9,17 @@ include(GoogleTest)
 # One test program per tests/test_<module>_<topic>.cpp; it links only its module (and what that
 # module depends on), so a module's tests build without the folders above it.
 file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# MuJoCo is an optional test oracle (libmujoco-dev): test_plants_mujoco builds only where it is
+# found. Debian's CMake package names a missing include directory, so header and library are
+# found directly.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  message(STATUS "armtune tests: MuJoCo oracle enabled (${MUJOCO_LIBRARY})")
+else()
+  message(STATUS "armtune tests: MuJoCo not found, test_plants_mujoco not built")
+  list(FILTER test_srcs EXCLUDE REGEX "test_plants_mujoco\\.cpp$")
+endif()
 foreach(src ${test_srcs})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX MATCH "^test_([a-z]+)_" _ ${name})
@@ -23,6 +34,10 @@ foreach(src ${test_srcs})
     message(FATAL_ERROR "${name}: test files are named test_<plants|toolkit|optimisers|analysis|cli>_<topic>.cpp")
   endif()
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock armtune_warnings)
+  if(name STREQUAL "test_plants_mujoco")
+    target_include_directories(${name} SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+    target_link_libraries(${name} PRIVATE ${MUJOCO_LIBRARY})
+  endif()
   target_compile_definitions(${name} PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ARMTUNE_CLI="${CMAKE_BINARY_DIR}/bin/armtune")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARMTUNE_TEST_TIMEOUT})

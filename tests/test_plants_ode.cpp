@@ -20,6 +20,7 @@
 #include "alloc_counter.hpp"
 #include "arm_fixtures.hpp"
 #include "armtune/plants/analytic_plant.hpp"
+#include "armtune/plants/arm_loader.hpp"
 #include "armtune/plants/dynamics.hpp"
 #include "armtune/plants/ode_plant.hpp"
 #include "armtune/plants/plant.hpp"
@@ -100,14 +101,13 @@ class ComputedTorque {
 
 // Runs the computed-torque loop (control period = h) on the ODE plant and on the RK4 analytic
 // plant, each controlled from its own state, and returns max over time and joints of |Δq|.
-double closed_loop_max_dq(double h, double horizon, double* seconds = nullptr) {
-  const ArmModel model = test::ur3_nominal();
-  const PlantLoads loads = friction_and_disturbance();
+double closed_loop_max_dq(const ArmModel& model, const PlantLoads& loads, double h, double horizon,
+                          double* seconds = nullptr) {
   OdePlant ode(model, loads, h);
   AnalyticPlant ana(model, loads, Integrator::rk4, h);
   ComputedTorque law_ode(model), law_ana(model);
-  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(6, 0.05);  // e(0) = 0.05 rad
-  const Eigen::VectorXd dq0 = Eigen::VectorXd::Zero(6);
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(model.dof(), 0.05);  // e(0) = 0.05 rad
+  const Eigen::VectorXd dq0 = Eigen::VectorXd::Zero(model.dof());
   ode.reset(q0, dq0);
   ana.reset(q0, dq0);
   const long steps = std::lround(horizon / h);
@@ -121,6 +121,10 @@ double closed_loop_max_dq(double h, double horizon, double* seconds = nullptr) {
   if (seconds)
     *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return max_dq;
+}
+
+double closed_loop_max_dq(double h, double horizon, double* seconds = nullptr) {
+  return closed_loop_max_dq(test::ur3_nominal(), friction_and_disturbance(), h, horizon, seconds);
 }
 
 // Zero torque, gravity on, no loads, from a non-trivial state: max |Δq| over the horizon.
@@ -268,6 +272,30 @@ TEST(OdePlant, AgreesWithAnalyticPlantInComputedTorqueLoop) {
   RecordProperty("max_dq_h5e-5", std::to_string(d2));
   EXPECT_LT(d1, 1e-3);
   EXPECT_GT(d1 / d2, 1.5);  // at least first order: halving h at least about halves the gap
+}
+
+// The same loop on a URDF arm that no DH table describes (rpy-rotated joints, an unaligned axis,
+// links folded in through fixed joints; its URDF friction on, a disturbance scaled to each
+// joint): the ODE bodies and hinges come from the general placements. Same bound as above. The
+// friction is smoothed over 0.05 rad/s rather than the side table's default 0.01: with 0.01 the
+// light last link (M44 ≈ 2e-4 kg·m², Coulomb 0.05 N·m) gives h·λ ≈ 2.5 at h = 1e-4, past the
+// explicit stability limit of ODE's stepper (as joint 6 of the UR3 above), and the h = 1e-4 gap
+// is 1.3e-3 rad against 6e-5 at h = 5e-5.
+TEST(OdePlant, UrdfArmAgreesWithAnalyticPlantInComputedTorqueLoop) {
+  ArmModel model = load_arm(std::string(ARMTUNE_SOURCE_DIR) + "/tests/data/placed_arm.urdf");
+  model.friction.smoothing = 0.05;  // see below
+  PlantLoads loads;
+  loads.friction = true;
+  loads.disturbance.amplitude = (Eigen::VectorXd(4) << 0.5, 0.3, 0.1, 0.01).finished();
+  loads.disturbance.omega = Eigen::VectorXd::Constant(4, kPi);
+  loads.disturbance.phase = Eigen::VectorXd::LinSpaced(4, 0.0, 1.0);
+  const double d1 = closed_loop_max_dq(model, loads, 1e-4, 2.0);
+  const double d2 = closed_loop_max_dq(model, loads, 5e-5, 2.0);
+  std::cout << "[ode vs analytic RK4, placed_arm.urdf, computed torque, 2 s] max|dq|: h=1e-4 " << d1
+            << " rad, h=5e-5 " << d2 << "\n";
+  RecordProperty("urdf_max_dq_h1e-4", std::to_string(d1));
+  EXPECT_LT(d1, 1e-3);
+  EXPECT_GT(d1 / d2, 1.5);
 }
 
 // The same study at h = 1e-5 (≈ 2–3 s of CPU, so not in the default run):
