@@ -14,7 +14,7 @@
 #include <string>
 
 #include "arm_fixtures.hpp"
-#include "armtune/plants/arm_loader.hpp"
+#include "armtune/plants/readers/arm_reader.hpp"
 #include "armtune/plants/dynamics.hpp"
 #include "armtune/plants/readers/urdf_reader.hpp"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "armtune/plants/arm_loader.hpp"
+#include "armtune/plants/readers/arm_reader.hpp"
 #include "armtune/plants/readers/urdf_reader.hpp"
 
 namespace armtune {

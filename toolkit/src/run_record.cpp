@@ -9,15 +9,9 @@
 #include <fstream>
 #include <sstream>
 
-#include <ode/ode.h>
-#include <toml++/toml.h>
-
-#ifndef ARMTUNE_VERSION
-#define ARMTUNE_VERSION "unknown"
-#endif
-#ifndef ARMTUNE_GIT_REV
-#define ARMTUNE_GIT_REV "unknown"
-#endif
+#include "armtune/config/document.hpp"
+#include "armtune/plants/library_versions.hpp"
+#include "armtune/version.hpp"
 
 namespace armtune {
 
@@ -47,25 +41,18 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 
 nlohmann::json versions_json() {
   nlohmann::json v;
-  v["armtune"] = ARMTUNE_VERSION;
-  v["git_revision"] = ARMTUNE_GIT_REV;
+  v["armtune"] = kVersion;
+  v["git_revision"] = kGitRevision;
   v["compiler"] = std::string("g++ ") + __VERSION__;
-  v["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-               std::to_string(EIGEN_MINOR_VERSION);
-  char conf[512] = {0};
-  std::snprintf(conf, sizeof(conf), "%s", dGetConfiguration());
-  v["ode"] = std::string("0.16 (") + conf + ")";
-  v["tomlplusplus"] = std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." +
-                      std::to_string(TOML_LIB_PATCH);
-  v["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
-                       std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
-                       std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+  v["eigen"] = eigen_library_version();
+  v["ode"] = ode_library_version();
+  v["tomlplusplus"] = toml_library_version();
+  v["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
+                       "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH);
   return v;
 }
 
-nlohmann::json to_json_vector(const Eigen::VectorXd& v) {
-  return std::vector<double>(v.data(), v.data() + v.size());
-}
+nlohmann::json to_json_vector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 namespace {
 // JSON has no NaN/inf: a non-finite value (never expected) is written as null, not as a number.
@@ -74,7 +61,7 @@ nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlo
 
 nlohmann::json result_json(const RunResult& r) {
   nlohmann::json j;
-  j["status"] = r.status;
+  j["status"] = run_status_to_string(r.status);
   if (!r.reason.empty()) j["reason"] = r.reason;
   j["t_stop"] = num(r.t_stop);
   j["ticks"] = r.ticks;
@@ -100,7 +87,7 @@ nlohmann::json result_json(const RunResult& r) {
                {"J_tv", num(r.cost.J_tv)},
                {"J_os", num(r.cost.J_os)},
                {"J_ts", num(r.cost.J_ts)}};
-  if (r.status != "ok") j["cost"]["J_terms_of_partial_run"] = num(r.cost.J);
+  if (r.status != RunStatus::ok) j["cost"]["J_terms_of_partial_run"] = num(r.cost.J);
   return j;
 }
 
@@ -110,8 +97,8 @@ nlohmann::json record_head(const std::string& command, const Experiment& x) {
   j["config_path"] = x.config_path;
   j["config"] = nlohmann::json::parse(x.doc->to_json());
   j["seed"] = x.seed;
-  j["controller"] = x.controller;
-  j["plant"] = x.plant.kind;
+  j["controller"] = law_to_string(x.controller);
+  j["plant"] = std::string(plant_kind_to_string(x.plant.kind));
   j["versions"] = versions_json();
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char buf[32];

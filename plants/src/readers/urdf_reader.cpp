@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "armtune/plants/arm_loader.hpp"
+#include "armtune/plants/readers/arm_reader.hpp"
 #include "urdf_side_table.hpp"
 
 namespace armtune {

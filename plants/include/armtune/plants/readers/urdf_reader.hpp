@@ -24,7 +24,7 @@
 #include <string>
 
 #include "armtune/plants/arm_model.hpp"
-#include "armtune/plants/config_reader.hpp"
+#include "armtune/config/config.hpp"
 
 namespace armtune {
 
