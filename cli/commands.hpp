@@ -23,6 +23,7 @@ struct Registry {
 };
 
 void register_dynamics(Registry& r);
+void register_export_mjcf(Registry& r);
 void register_simulate(Registry& r);
 void register_compare(Registry& r);
 void register_tune(Registry& r);

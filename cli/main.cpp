@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("armtune ") + armtune::kVersion);
   Registry reg{&app, {}};
   register_dynamics(reg);
+  register_export_mjcf(reg);
   register_simulate(reg);
   register_compare(reg);
   register_tune(reg);

@@ -81,6 +81,14 @@ FrictionParams read_friction(const ConfigNode& fr, int n) {
   return f;
 }
 
+ArmModel load_experiment_arm(const std::string& path, const ConfigNode& experiment) {
+  if (is_urdf_path(path)) return load_urdf_arm(path, experiment.child_optional("urdf"));
+  if (experiment.has("urdf"))
+    experiment.fail("urdf", "the URDF side table is read only for a URDF arm, and arm = \"" + path +
+                                "\" is a DH table (edit that file instead)");
+  return load_arm(path);
+}
+
 ArmModel load_arm(const std::string& path, const std::vector<std::string>& overrides) {
   if (is_urdf_path(path)) {
     // A URDF's --set values address its side table (urdf_reader.hpp), from an empty document.

@@ -103,7 +103,7 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
   x.seed = static_cast<std::uint64_t>(root.integer("seed", 0, std::numeric_limits<long>::max()));
   root.string("arm");
   x.arm_path = x.doc->resolve_key("arm");
-  x.nominal = load_arm(x.arm_path);
+  x.nominal = load_experiment_arm(x.arm_path, root);
   const int n = x.nominal.dof();
   if (!options.params_file.empty()) apply_params_file(*x.doc, options.params_file, x.controller, n);
 

@@ -25,6 +25,12 @@ FrictionParams read_friction(const ConfigNode& node, int n);
 // the TOML file or of the URDF's side table.
 ArmModel load_arm(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// The arm an experiment config names (its `arm` key, resolved to `path`), by extension: a DH
+// table as load_arm(path), or a URDF with the experiment's optional [urdf] side table
+// (readers/urdf_reader.hpp; its keys are marked read in the experiment's document). A [urdf]
+// table next to a DH arm is refused, naming the key.
+ArmModel load_experiment_arm(const std::string& path, const ConfigNode& experiment);
+
 // Checks an inertia tensor (about the CoM): symmetric, positive definite and its principal
 // moments satisfying the triangle inequality. Returns an empty string when valid, else why not.
 std::string inertia_problem(const Eigen::Matrix3d& inertia);
