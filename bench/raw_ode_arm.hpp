@@ -1,7 +1,7 @@
 // A minimal raw Open Dynamics Engine model of an ArmModel, written for the benchmarks
 // independently of armtune's OdePlant: the cost floor of "ODE stepping this arm" that OdePlant
 // is compared with (issue 7 target: OdePlant within 1.2× of this).
-// Same physics mapping as the ode plant (method.md §1.6: bodies at the link CoMs with their
+// Same physics mapping as the ode plant (method.md §1.11: bodies at the link CoMs with their
 // inertial-frame axes, hinges at the joint-frame origins about the joint axes, gravity), but
 // ODE's defaults everywhere else: the global
 // (default) stepping implementation, ERP 0.2, CFM 1e-10, gyroscopic mode on, no damping.

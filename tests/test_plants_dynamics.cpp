@@ -1,4 +1,4 @@
-// Tests of the analytic rigid-body dynamics (method.md §1.4) against invariants, finite
+// Tests of the analytic rigid-body dynamics (method.md §1.4–§1.9) against invariants, finite
 // differences of an independent forward kinematics written here with Eigen transforms of the
 // placements (the DH builder and FK itself: test_plants_placements.cpp), and the closed form of a
 // one-link pendulum; on DH arms and on arms with general placements.

@@ -1,4 +1,4 @@
-// Placements, joints and the nominal → true model (method.md §1.2, §1.3).
+// Placements, joints and the nominal → true model (method.md §1.1, §1.2).
 #include "armtune/plants/arm_model.hpp"
 
 #include <Eigen/Dense>

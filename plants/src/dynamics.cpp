@@ -1,4 +1,4 @@
-// Analytic rigid-body dynamics (method.md §1.4). Everything is in base coordinates: forward
+// Analytic rigid-body dynamics (method.md §1.4–§1.9). Everything is in base coordinates: forward
 // kinematics places the frames from the joint placements and rotates each link's inertia once,
 // so Newton–Euler needs no backward frame transforms (moments are summed about the base origin
 // and projected on each joint line through its Plücker coordinates), and CRBA works on subtree
@@ -349,7 +349,7 @@ ArmData::ArmData(const ArmModel& model) : n(model.dof()) {
 void forward_kinematics(const ArmModel& model, ArmData& d, const Eigen::Ref<const VectorXd>& q) {
   check_model(model, d);
   check_size(d, q.size(), "q");
-  // Per joint k (method.md §1.2): J_k = L_{k-1} · placement_k, L_k = J_k · Rot(axis_k, q_k + offset_k),
+  // Per joint k (method.md §1.1): J_k = L_{k-1} · placement_k, L_k = J_k · Rot(axis_k, q_k + offset_k),
   // then the next joint frame (or the tip) and link k's inertial frame from L_k. The current
   // frame stays in registers. For a DH-built model these are exactly the DH recursion's
   // operations (dh.hpp): the x turn of F_k, the z turn of the joint, and o + a x + 0 y + d z,

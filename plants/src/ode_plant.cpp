@@ -1,4 +1,4 @@
-// The Open Dynamics Engine plant (method.md §1.6); mapping and numerics are documented in ode_plant.hpp.
+// The Open Dynamics Engine plant (method.md §1.11); mapping and numerics are documented in ode_plant.hpp.
 #include "armtune/plants/ode_plant.hpp"
 
 #include <ode/ode.h>

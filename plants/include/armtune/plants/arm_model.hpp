@@ -1,5 +1,5 @@
 // Arm description: an immutable serial-chain model of revolute joints placed by general rigid
-// transforms (method.md §1.2, Pinocchio's placement model). Algorithms (dynamics.hpp) are free
+// transforms (method.md §1.1, Pinocchio's placement model). Algorithms (dynamics.hpp) are free
 // functions on (ArmModel, ArmData). A DH table (dh.hpp) and a URDF (readers/urdf_reader.hpp)
 // are two ways to build one.
 //
@@ -19,7 +19,7 @@
 namespace armtune {
 
 // How a rotation matrix is structured, so that forward kinematics applies it with exactly the
-// operations it needs (method.md §1.2): the identity, an elementary rotation about a frame axis
+// operations it needs (method.md §1.1): the identity, an elementary rotation about a frame axis
 // (cos/sin read from the matrix), or a general rotation. make_placement() picks the most special
 // kind; a builder may choose a more general one that still fits (general always fits, x/y/z fit
 // the identity too): the DH builder keeps x for alpha = 0 so that forward kinematics repeats the
@@ -106,7 +106,7 @@ struct ArmModel {
 // Throws std::invalid_argument naming the first problem.
 void check_structure(const ArmModel& model);
 
-// Perturbation of a model (method.md §1.3 "nominal vs true"): per-link factors on mass and on the
+// Perturbation of a model (method.md §1.2 "nominal vs true"): per-link factors on mass and on the
 // inertia tensor, and CoM offsets (m, link k's inertial frame) added to the nominal CoM.
 struct Perturbation {
   Eigen::VectorXd mass_factor;              // (n), 1 = nominal

@@ -1,4 +1,4 @@
-// A standard Denavit–Hartenberg table as joint placements (method.md §1.2).
+// A standard Denavit–Hartenberg table as joint placements (method.md §1.1).
 //
 // DH frame i follows frame i-1 by Rot_z(q_i + theta_offset_i) · Trans_z(d_i) · Trans_x(a_i) · Rot_x(alpha_i);
 // joint i turns about z_{i-1}. In the placement model of arm_model.hpp (k = i - 1 = 0..n-1):

@@ -1,4 +1,4 @@
-// Analytic rigid-body dynamics of a serial arm of revolute joints (method.md §1.4):
+// Analytic rigid-body dynamics of a serial arm of revolute joints (method.md §1.4–§1.9):
 //   M(q) ddq + C(q,dq) dq + G(q) = tau
 // Free functions on (ArmModel, ArmData): recursive Newton–Euler (RNEA), composite rigid body
 // (CRBA), the Christoffel Coriolis matrix and its product with a vector, gravity, and forward

@@ -1,4 +1,4 @@
-// The Open Dynamics Engine plant (method.md §1.6, plant `ode`): the arm's links as ODE rigid bodies
+// The Open Dynamics Engine plant (method.md §1.11, plant `ode`): the arm's links as ODE rigid bodies
 // joined by hinges, stepped with ODE's big-matrix stepper dWorldStep. It is the independent
 // multibody counterpart of the joint-space AnalyticPlant: it shares only the ArmModel numbers
 // and external_torque() (friction + disturbance), never the joint-space algorithms.
