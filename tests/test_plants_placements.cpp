@@ -164,9 +164,12 @@ TEST(Placements, StructureChecksRejectKindsThatDoNotFit) {
   ArmModel m = test::ur3_nominal();
   EXPECT_NO_THROW(check_structure(m));
   ArmModel bad = m;
-  bad.joints[2].placement.kind = RotationKind::identity;  // the placement is Rot_x(0) of kind x: fits, identity
-  EXPECT_NO_THROW(check_structure(bad));                  // fits the exact identity too
-  bad.joints[1].placement.kind = RotationKind::z;         // Rot_x(pi/2) is not a z rotation
+  // joint 3's placement is Rot_x(0), kept as kind x by the DH builder; the identity fits it too
+  // (then link 2's inertial frame, the same Rot_x(0) of kind x, is no longer the same placement)
+  bad.joints[2].placement.kind = RotationKind::identity;
+  bad.links[1].inertial_at = InertialAt::placed;
+  EXPECT_NO_THROW(check_structure(bad));
+  bad.joints[1].placement.kind = RotationKind::z;  // Rot_x(pi/2) is not a z rotation
   EXPECT_THROW(check_structure(bad), std::invalid_argument);
   EXPECT_THROW(ArmData{bad}, std::invalid_argument);
   bad = m;
@@ -175,13 +178,31 @@ TEST(Placements, StructureChecksRejectKindsThatDoNotFit) {
   bad = m;
   bad.links.pop_back();
   EXPECT_THROW(check_structure(bad), std::invalid_argument);
+  // the forward-kinematics shortcut of an inertial frame must be true
+  EXPECT_EQ(m.links[2].inertial_at, InertialAt::next_joint);
+  bad = m;
+  bad.links[2].inertial_at = InertialAt::link;  // DH frame 3 is not the link frame
+  EXPECT_THROW(check_structure(bad), std::invalid_argument);
+  bad = m;
+  bad.links[2].inertial_frame.translation.x() += 1e-3;  // no longer the next joint's placement
+  EXPECT_THROW(check_structure(bad), std::invalid_argument);
+  bad.links[2].inertial_at = InertialAt::placed;  // always true
+  EXPECT_NO_THROW(check_structure(bad));
 }
 
 // A DH-built model's forward kinematics is the DH recursion bit for bit (every FK output, with the
-// sign of every zero), so every result computed from a DH table is unchanged by placements.
+// sign of every zero), so every result computed from a DH table is unchanged by placements. Also
+// through the general loop (one link's inertial frame marked `placed` takes the whole chain off
+// the DH-shaped fast path): its extra "+ 0 y" terms and branches change no bit either.
 TEST(Placements, DhModelsReproduceTheDhRecursionBitForBit) {
   std::vector<ArmModel> arms{test::ur3_nominal()};
   for (int n : {1, 2, 5, 7}) arms.push_back(test::random_arm(n, 40u + static_cast<unsigned>(n)));
+  for (std::size_t i = 0, count = arms.size(); i < count; ++i) {
+    ArmModel general = arms[i];
+    general.links[0].inertial_at = InertialAt::placed;
+    general.name += " (general loop)";
+    arms.push_back(general);
+  }
   for (const ArmModel& m : arms) {
     ArmData d(m);
     for (const VectorXd& q : test_states(m.dof(), 3)) {

@@ -118,6 +118,19 @@ void check_structure(const ArmModel& m) {
     if (!std::isfinite(j.offset)) throw std::invalid_argument("ArmModel: " + jname + ".offset is not finite");
   }
   check_placement(m.tip, "tip");
+  const auto same = [](const Placement& a, const Placement& b) {
+    return a.kind == b.kind && a.rotation == b.rotation && a.translation == b.translation;
+  };
+  for (int k = 0; k < n; ++k) {
+    const Link& l = m.links[static_cast<std::size_t>(k)];
+    const Placement& next = k + 1 < n ? m.joints[static_cast<std::size_t>(k + 1)].placement : m.tip;
+    const bool ok = l.inertial_at == InertialAt::placed ||
+                    (l.inertial_at == InertialAt::link && same(l.inertial_frame, Placement{})) ||
+                    (l.inertial_at == InertialAt::next_joint && same(l.inertial_frame, next));
+    if (!ok)
+      throw std::invalid_argument("ArmModel: links[" + std::to_string(k) +
+                                  "].inertial_at does not match its inertial frame");
+  }
 }
 
 ArmModel perturbed(const ArmModel& nominal, const Perturbation& p) {

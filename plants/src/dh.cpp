@@ -36,6 +36,7 @@ ArmModel dh_arm(const std::vector<DhLink>& table) {
     link.name = "link" + std::to_string(k + 1);
     link.mass = row.mass;
     link.inertial_frame = F;
+    link.inertial_at = InertialAt::next_joint;  // F is also the next joint's placement (or the tip)
     link.com = row.com;
     link.inertia = row.inertia;
     m.links.push_back(link);

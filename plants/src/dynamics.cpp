@@ -113,10 +113,15 @@ inline void turn_general(const Matrix3d& R, Frame& F) {
   F.z = z;
 }
 
-// F ← F · P: the origin moves by P's translation along F's axes, then the axes turn.
-inline void apply(const Placement& P, Frame& F) {
+// The origin of F · P: F's origin moved by P's translation along F's axes.
+inline void translate(const Placement& P, Frame& F) {
   const Vector3d& t = P.translation;
   F.o = F.o + t[0] * F.x + t[1] * F.y + t[2] * F.z;
+}
+
+// F ← F · P: the origin moves by P's translation along F's axes, then the axes turn.
+inline void apply(const Placement& P, Frame& F) {
+  translate(P, F);
   switch (P.kind) {
     case RotationKind::identity:
       break;
@@ -346,55 +351,99 @@ ArmData::ArmData(const ArmModel& model) : n(model.dof()) {
   zero = VectorXd::Zero(n);
 }
 
-void forward_kinematics(const ArmModel& model, ArmData& d, const Eigen::Ref<const VectorXd>& q) {
-  check_model(model, d);
-  check_size(d, q.size(), "q");
-  // Per joint k (method.md §1.1): J_k = L_{k-1} · placement_k, L_k = J_k · Rot(axis_k, q_k + offset_k),
-  // then the next joint frame (or the tip) and link k's inertial frame from L_k. The current
-  // frame stays in registers. For a DH-built model these are exactly the DH recursion's
-  // operations (dh.hpp): the x turn of F_k, the z turn of the joint, and o + a x + 0 y + d z,
-  // whose "+ 0 y" is exact because an origin coordinate is never −0 (it starts at +0 and a sum
-  // that cancels rounds to +0).
+namespace {
+
+// Link k's inertial frame F (base coordinates) into d: its axes, the CoM and the inertia in base
+// axes, R I Rᵀ (symmetric: T = R I, then the upper triangle of T Rᵀ, mirrored).
+inline void store_inertial(const Link& link, const Frame& F, int k, ArmData& d) {
+  const double R[3][3] = {{F.x.x, F.y.x, F.z.x}, {F.x.y, F.y.y, F.z.y}, {F.x.z, F.y.z, F.z.z}};
+  Matrix3d& Rk = d.rotation[k];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) Rk(i, j) = R[i][j];
+  const Vector3d& lc = link.com;
+  store(d.com[k], F.o + (lc[0] * F.x + lc[1] * F.y + lc[2] * F.z));
+  const Matrix3d& I = link.inertia;
+  double T[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) T[i][j] = R[i][0] * I(0, j) + R[i][1] * I(1, j) + R[i][2] * I(2, j);
+  Matrix3d& W = d.inertia_world[k];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i; j < 3; ++j) {
+      const double w = T[i][0] * R[j][0] + T[i][1] * R[j][1] + T[i][2] * R[j][2];
+      W(i, j) = w;
+      W(j, i) = w;
+    }
+  }
+}
+
+// Whether every link is DH-shaped: a z-axis joint, the next placement an x turn with no y
+// translation (Trans(a, 0, d) · Rot_x(α)), the inertial frame that next joint's frame. Such a
+// chain takes the loop with those kinds fixed at compile time: the general loop's operations for
+// them without its branches and without the "+ 0 y" (exact anyway, see below), so the DH
+// recursion's operations one for one.
+bool dh_shaped(const ArmModel& m) {
+  const int n = m.dof();
+  for (int k = 0; k < n; ++k) {
+    const Placement& next = k + 1 < n ? m.joints[k + 1].placement : m.tip;
+    if (m.joints[k].axis_kind != RotationKind::z || next.kind != RotationKind::x || next.translation[1] != 0.0 ||
+        m.links[k].inertial_at != InertialAt::next_joint)
+      return false;
+  }
+  return true;
+}
+
+// The forward-kinematics loop (method.md §1.1): per joint k, J_k = L_{k-1} · placement_k,
+// L_k = J_k · Rot(axis_k, q_k + offset_k), then link k's inertial frame and the next joint frame
+// (or the tip) from L_k. One frame is carried in registers and turned in place. For a DH-built
+// model these are exactly the DH recursion's operations (dh.hpp): the z turn of the joint, then
+// o + a x + 0 y + d z and the x turn of F_k, whose "+ 0 y" is exact because an origin coordinate
+// is never −0 (it starts at +0 and a sum that cancels rounds to +0); the inertial frame is that
+// same frame.
+template <bool kDh>
+void forward_kinematics_loop(const ArmModel& model, ArmData& d, const double* q) {
   const Placement& p0 = model.joints[0].placement;
-  Frame J{load_col(p0.rotation, 0), load_col(p0.rotation, 1), load_col(p0.rotation, 2), load(p0.translation)};
+  Frame F{load_col(p0.rotation, 0), load_col(p0.rotation, 1), load_col(p0.rotation, 2), load(p0.translation)};
   for (int k = 0; k < d.n; ++k) {
     const Joint& joint = model.joints[k];
     const Link& link = model.links[k];
-    const V3 axis = world_axis(joint, J);
+    const V3 axis = kDh ? F.z : world_axis(joint, F);
     store(d.joint_axis[k], axis);
-    store(d.joint_origin[k], J.o);
-    store(d.plucker[k], cross(J.o, axis));
-
-    Frame L = J;  // the link frame: J_k turned by the joint
+    store(d.joint_origin[k], F.o);
+    store(d.plucker[k], cross(F.o, axis));
     const double theta = q[k] + joint.offset;
-    turn_by_joint(joint, std::cos(theta), std::sin(theta), L);
-
-    const Placement& next = k + 1 < d.n ? model.joints[k + 1].placement : model.tip;
-    J = L;
-    apply(next, J);
-    Frame In = L;  // link k's inertial frame
-    apply(link.inertial_frame, In);
-
-    const double R[3][3] = {{In.x.x, In.y.x, In.z.x}, {In.x.y, In.y.y, In.z.y}, {In.x.z, In.y.z, In.z.z}};
-    Matrix3d& Rk = d.rotation[k];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) Rk(i, j) = R[i][j];
-    store(d.origin[k], J.o);
-    const Vector3d& lc = link.com;
-    store(d.com[k], In.o + (lc[0] * In.x + lc[1] * In.y + lc[2] * In.z));
-    // R I Rᵀ is symmetric: T = R I, then the upper triangle of T Rᵀ, mirrored.
-    const Matrix3d& I = link.inertia;
-    double T[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) T[i][j] = R[i][0] * I(0, j) + R[i][1] * I(1, j) + R[i][2] * I(2, j);
-    Matrix3d& W = d.inertia_world[k];
-    for (int i = 0; i < 3; ++i) {
-      for (int j = i; j < 3; ++j) {
-        const double w = T[i][0] * R[j][0] + T[i][1] * R[j][1] + T[i][2] * R[j][2];
-        W(i, j) = w;
-        W(j, i) = w;
-      }
+    const double c = std::cos(theta), s = std::sin(theta);
+    if constexpr (kDh) {
+      turn(RotationKind::z, c, s, F);  // F = L_k
+    } else {
+      turn_by_joint(joint, c, s, F);
     }
+    const Placement& next = k + 1 < d.n ? model.joints[k + 1].placement : model.tip;
+    if constexpr (kDh) {
+      F.o = F.o + next.translation[0] * F.x + next.translation[2] * F.z;
+      turn(RotationKind::x, next.rotation(1, 1), next.rotation(2, 1), F);
+      store_inertial(link, F, k, d);
+    } else if (link.inertial_at == InertialAt::next_joint) {
+      apply(next, F);
+      store_inertial(link, F, k, d);
+    } else {
+      Frame In = F;
+      if (link.inertial_at == InertialAt::placed) apply(link.inertial_frame, In);
+      store_inertial(link, In, k, d);
+      apply(next, F);
+    }
+    store(d.origin[k], F.o);  // F = J_{k+1}
+  }
+}
+
+}  // namespace
+
+void forward_kinematics(const ArmModel& model, ArmData& d, const Eigen::Ref<const VectorXd>& q) {
+  check_model(model, d);
+  check_size(d, q.size(), "q");
+  if (dh_shaped(model)) {
+    forward_kinematics_loop<true>(model, d, q.data());
+  } else {
+    forward_kinematics_loop<false>(model, d, q.data());
   }
 }
 

@@ -267,6 +267,7 @@ ArmModel parse_urdf_arm(const std::string& xml, const std::string& file, const s
         walk.fail("link " + quoted(start->name) + " (moved by joint " + quoted(joint) + ") has no <inertial>");
       Link link = combine(parts);
       link.name = start->name;
+      link.inertial_at = InertialAt::link;  // combine() expresses it in the link frame
       const std::string why = inertia_problem(link.inertia);
       if (!why.empty()) walk.fail("link " + quoted(start->name) + ": the combined inertia " + why);
       m.links.push_back(link);

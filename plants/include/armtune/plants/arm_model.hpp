@@ -54,11 +54,19 @@ struct Joint {
 // with axis_kind classified exactly.
 Joint make_joint(const std::string& name, const Placement& placement, const Eigen::Vector3d& axis, double offset = 0.0);
 
+// Where a link's inertial frame is, as a shortcut for forward kinematics: `placed` (apply
+// inertial_frame to the link frame; always correct), `link` (inertial_frame is the identity: the
+// link frame itself, as a URDF reader leaves it) or `next_joint` (inertial_frame equals the next
+// joint's placement, or the tip's for the last link: DH frame i+1, which forward kinematics has
+// just computed). check_structure() verifies the claim exactly.
+enum class InertialAt { placed, link, next_joint };
+
 // The rigid body a joint moves.
 struct Link {
   std::string name;
   double mass = 0.0;                                  // kg, > 0
   Placement inertial_frame;                           // inertial frame in the link frame
+  InertialAt inertial_at = InertialAt::placed;        // see InertialAt
   Eigen::Vector3d com = Eigen::Vector3d::Zero();      // centre of mass in the inertial frame, m
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the CoM, inertial-frame axes, kg·m²
 };
@@ -102,7 +110,7 @@ struct ArmModel {
 };
 
 // Checks what the algorithms rely on: as many links as joints (>= 1), every placement's kind
-// fitting its rotation, unit joint axes matching their kinds, a DH table of 0 or n rows.
+// fitting its rotation, every inertial_at true to its inertial frame, unit joint axes matching their kinds, a DH table of 0 or n rows.
 // Throws std::invalid_argument naming the first problem.
 void check_structure(const ArmModel& model);
 
