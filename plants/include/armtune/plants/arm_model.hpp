@@ -10,6 +10,12 @@
 //   tip frame = L_{n-1} · tip
 // Link k's mass properties (mass, CoM, inertia about the CoM) are given in its inertial frame,
 // which is fixed in the link frame (URDF's <inertial><origin>; a DH table's frame i).
+//
+// What forward kinematics reads, per joint/link (the data a vectorised FK needs): the fixed
+// rotation and translation of the joint placement with its RotationKind, the axis with its kind
+// and the offset; the link's mass, CoM and inertia with where its inertial frame is (InertialAt,
+// plus the inertial placement when it is `placed`); the tip placement. Names, the DH rows and
+// the limits are descriptive only.
 #pragma once
 
 #include <Eigen/Core>
