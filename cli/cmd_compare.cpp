@@ -10,6 +10,7 @@
 #include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "flag_values.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -165,7 +166,8 @@ void register_compare(Registry& r) {
   add_plant_option(sub, o->x.plant);
   sub->add_option("--params", o->x.params, "Tuned RBF-IITSMC parameters (best_params.toml of `armtune tune`)");
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
-  sub->add_option("--threads", o->threads, "Schemes run in parallel (default 0: every core)");
+  add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
+                   "Schemes run in parallel (default 0: every core)");
   sub->add_flag("--plots", o->plots, "Write PNG figures: tracking, errors, torques, MAE bars (paper Figs. 5-8)");
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_compare(*o); });

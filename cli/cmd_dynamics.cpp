@@ -7,6 +7,7 @@
 #include "armtune/plants/readers/arm_reader.hpp"
 #include "armtune/plants/dynamics.hpp"
 #include "commands.hpp"
+#include "flag_values.hpp"
 
 namespace armtune::cli {
 
@@ -102,9 +103,10 @@ void register_dynamics(Registry& r) {
   auto o = std::make_shared<DynamicsOptions>();
   CLI::App* sub = r.app->add_subcommand("dynamics", "Mass matrix, Coriolis and gravity terms and RNEA torque at one state");
   sub->add_option("--arm", o->arm, "Arm description: a DH table (.toml) or a URDF (.urdf), e.g. configs/arms/ur3.toml")->required();
-  sub->add_option("--q", o->q, "Joint positions, rad, comma-separated (n values)")->required();
-  sub->add_option("--dq", o->dq, "Joint rates, rad/s, comma-separated (default 0)");
-  sub->add_option("--ddq", o->ddq, "Joint accelerations, rad/s^2, for tau = RNEA(q, dq, ddq) (default 0)");
+  add_numbers_flag(sub, "--q", o->q, Range::any(), "Joint positions, rad, comma-separated (n values)")->required();
+  add_numbers_flag(sub, "--dq", o->dq, Range::any(), "Joint rates, rad/s, comma-separated (default 0)");
+  add_numbers_flag(sub, "--ddq", o->ddq, Range::any(),
+                   "Joint accelerations, rad/s^2, for tau = RNEA(q, dq, ddq) (default 0)");
   sub->add_flag("--json", o->json, "Print one JSON object instead of a table");
   add_set_option(sub, o->sets);
   r.add(sub, [o] { return run_dynamics(*o); });

@@ -8,6 +8,7 @@
 #include "armtune/plants/readers/arm_reader.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "flag_values.hpp"
 
 namespace armtune::cli {
 
@@ -44,9 +45,9 @@ void register_export_mjcf(Registry& r) {
       r.app->add_subcommand("export-mjcf", "Write an arm as an MJCF model for MuJoCo (its viewer, its simulator)");
   sub->add_option("--arm", o->arm, "Arm description: a DH table (.toml) or a URDF (.urdf)")->required();
   sub->add_option("--out", o->out, "MJCF file to write, e.g. arm.xml")->required();
-  sub->add_option("--timestep", o->timestep, "MuJoCo timestep, s (default: MuJoCo's)")->check(CLI::PositiveNumber);
-  sub->add_option("--integrator", o->integrator, "MuJoCo integrator (default: MuJoCo's)")
-      ->check(CLI::IsMember({"rk4", "euler"}));
+  add_number_flag(sub, "--timestep", o->timestep, Range::open_closed(0.0, 1.0),
+                  "MuJoCo timestep, s (default: MuJoCo's)");
+  add_choice_flag(sub, "--integrator", o->integrator, {"rk4", "euler"}, "MuJoCo integrator (default: MuJoCo's)");
   sub->add_flag("--bare", o->bare,
                 "Bodies, joints and inertials only: no joint damping/frictionloss, ranges, motors or "
                 "inertia-box geoms");

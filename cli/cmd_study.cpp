@@ -1,12 +1,16 @@
 // armtune study: K seeded runs per optimiser at one budget, summarised with rank tests against
 // ASPSO (paper Table 4, Fig. 14–15; method.md §8.5; issue 5).
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/analysis/study_summary.hpp"
+#include "armtune/optimisers/optimizer.hpp"
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "flag_values.hpp"
 #include "load.hpp"
 #include "study_common.hpp"
 #include "study_plots.hpp"
@@ -129,13 +133,15 @@ void register_study(Registry& r) {
       "study", "K seeded tuning runs per optimiser at one budget, with rank tests against ASPSO (resumable)");
   sub->add_option("--config", o->x.config, "Experiment config with [tuning] and [study], e.g. configs/study-quick.toml")
       ->required();
-  sub->add_option("--optimizers", o->optimizers,
-                  "Comma-separated optimisers, e.g. aspso,pso,nlopt:GN_CRS2_LM (default: study.optimizers)");
-  sub->add_option("--runs", o->runs, "Runs per optimiser K (default: study.runs)")->check(CLI::PositiveNumber);
-  sub->add_option("--budget", o->budget, "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
-  sub->add_option("--seed-base", o->seed_base, "Seed base S (default: study.seed_base, else the config's seed)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
+  add_list_flag(sub, "--optimizers", o->optimizers, optimizer_names(),
+                "Comma-separated optimisers, e.g. aspso,pso,nlopt:GN_CRS2_LM (default: study.optimizers)");
+  add_integer_flag(sub, "--runs", o->runs, 1, kMaxStudyRuns, "Runs per optimiser K (default: study.runs)");
+  add_integer_flag(sub, "--budget", o->budget, 1, kMaxEvaluations,
+                   "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
+  add_integer_flag(sub, "--seed-base", o->seed_base, 0, std::numeric_limits<long>::max(),
+                   "Seed base S (default: study.seed_base, else the config's seed)");
+  add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
+                   "Evaluation threads per run (default: tuning.threads; 0 = every core)");
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot.png (Fig. 15) and convergence.png (Fig. 14)");

@@ -23,8 +23,11 @@
 
 #include "armtune/analysis/boundary_sweep.hpp"
 #include "armtune/config/format.hpp"
+#include "armtune/optimisers/optimizer.hpp"
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "flag_values.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -244,18 +247,18 @@ void register_sweep_boundary(Registry& r) {
   sub->add_option("--param", o->param, "Which layer: delta (surface, rbf-iitsmc) | Phi (reaching law)")
       ->required()
       ->check(CLI::IsMember({"delta", "Phi"}));
-  o->span_opt =
-      sub->add_option("--span", o->span, "Values from chosen/span to chosen*span (default: sweep_boundary.span)");
-  o->points_opt = sub->add_option("--points", o->points,
-                                  "Log-spaced values, odd: the chosen value is one (default: sweep_boundary.points)");
-  o->threads_opt = sub->add_option("--threads", o->threads,
-                                   "Points simulated in parallel, 0: every core (default: sweep_boundary.threads)");
+  o->span_opt = add_number_flag(sub, "--span", o->span, Range{1.0, 1e308, true, false},
+                                "Values from chosen/span to chosen*span (default: sweep_boundary.span)");
+  o->points_opt = add_integer_flag(sub, "--points", o->points, 3, 10000,
+                                   "Log-spaced values, odd: the chosen value is one (default: sweep_boundary.points)");
+  o->threads_opt = add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
+                                    "Points simulated in parallel, 0: every core (default: sweep_boundary.threads)");
   o->fit_opt =
       sub->add_option("--fit", o->fit_model,
                       "Curve model: power (y = a + b x^c) | loglinear | powerlaw (default: sweep_boundary.fit.model)");
   o->loss_opt =
       sub->add_option("--loss", o->loss, "Robust loss: none | huber | cauchy (default: sweep_boundary.fit.loss)");
-  o->loss_scale_opt = sub->add_option("--loss-scale", o->loss_scale,
+  o->loss_scale_opt = add_number_flag(sub, "--loss-scale", o->loss_scale, Range::non_negative(),
                                       "Robust loss scale as a fraction of the curve's median |y| "
                                       "(default: sweep_boundary.fit.relative_loss_scale)");
   sub->add_option("--out", o->out, "Output directory (default out/sweep-<param>)");

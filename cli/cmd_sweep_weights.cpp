@@ -1,12 +1,16 @@
 // armtune sweep-weights: re-tune with each cost weight raised and lowered (paper Table 5; SPEC
 // §8 "Cost-weight sensitivity"; issue 5).
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/analysis/study_summary.hpp"
+#include "armtune/optimisers/optimizer.hpp"
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "flag_values.hpp"
 #include "load.hpp"
 #include "study_common.hpp"
 #include "study_plots.hpp"
@@ -151,16 +155,20 @@ void register_sweep_weights(Registry& r) {
   sub->add_option("--config", o->x.config,
                   "Experiment config with [tuning] and [sweep_weights], e.g. configs/study-quick.toml")
       ->required();
-  sub->add_option("--weights", o->weights,
-                  "Comma-separated weights to perturb: w_ss (w1), w_tv (w2), w_os (w3), w_ts (w4) "
-                  "(default: sweep_weights.weights)");
-  sub->add_option("--perturb", o->perturb, "Relative change, in (0, 1) (default: sweep_weights.perturb)");
-  sub->add_option("--optimizer", o->optimizer, "Optimiser that re-tunes each case (default: sweep_weights.optimizer)");
-  sub->add_option("--runs", o->runs, "Seeded runs per case (default: sweep_weights.runs)")->check(CLI::PositiveNumber);
-  sub->add_option("--budget", o->budget, "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
-  sub->add_option("--seed-base", o->seed_base, "Seed base S (default: sweep_weights.seed_base, else the config's seed)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
+  add_list_flag(sub, "--weights", o->weights, {},
+                "Comma-separated weights to perturb: w_ss (w1), w_tv (w2), w_os (w3), w_ts (w4) "
+                "(default: sweep_weights.weights)");
+  add_number_flag(sub, "--perturb", o->perturb, Range::open(0.0, 1.0),
+                  "Relative change, in (0, 1) (default: sweep_weights.perturb)");
+  add_choice_flag(sub, "--optimizer", o->optimizer, optimizer_names(),
+                  "Optimiser that re-tunes each case (default: sweep_weights.optimizer)");
+  add_integer_flag(sub, "--runs", o->runs, 1, kMaxStudyRuns, "Seeded runs per case (default: sweep_weights.runs)");
+  add_integer_flag(sub, "--budget", o->budget, 1, kMaxEvaluations,
+                   "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
+  add_integer_flag(sub, "--seed-base", o->seed_base, 0, std::numeric_limits<long>::max(),
+                   "Seed base S (default: sweep_weights.seed_base, else the config's seed)");
+  add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
+                   "Evaluation threads per run (default: tuning.threads; 0 = every core)");
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write tradeoff.png (MAE against chattering per case)");

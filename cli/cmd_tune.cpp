@@ -1,13 +1,16 @@
 // armtune tune: tune the law's parameters with ASPSO, PSO or an NLopt global method (issue 4).
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <thread>
 
 #include "armtune/optimisers/optimizer.hpp"
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "armtune/toolkit/tuning_cost.hpp"
 #include "commands.hpp"
+#include "flag_values.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -67,13 +70,15 @@ void register_tune(Registry& r) {
   auto o = std::make_shared<TuneOptions>();
   CLI::App* sub = r.app->add_subcommand("tune", "Tune the controller's parameters ([tuning] of the config)");
   sub->add_option("--config", o->x.config, "Experiment config with a [tuning] table")->required();
-  sub->add_option("--optimizer", o->optimizer,
+  add_choice_flag(sub, "--optimizer", o->optimizer, optimizer_names(),
                   "aspso | pso | nlopt:GN_DIRECT_L | nlopt:GN_CRS2_LM | nlopt:GN_ISRES | nlopt:GN_ESCH | "
                   "nlopt:GN_MLSL_LDS (default: tuning.optimizer)");
-  sub->add_option("--seed", o->seed, "Optimiser seed (default: the config's seed)");
-  sub->add_option("--budget", o->budget,
-                  "Evaluation budget (default: tuning.budget; given here it replaces the iteration cap)");
-  sub->add_option("--threads", o->threads, "Evaluation threads (default: tuning.threads; 0 = every core)");
+  add_integer_flag(sub, "--seed", o->seed, 0, std::numeric_limits<long>::max(),
+                   "Optimiser seed (default: the config's seed)");
+  add_integer_flag(sub, "--budget", o->budget, 1, kMaxEvaluations,
+                   "Evaluation budget (default: tuning.budget; given here it replaces the iteration cap)");
+  add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
+                   "Evaluation threads (default: tuning.threads; 0 = every core)");
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");

@@ -28,6 +28,7 @@
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
 #include "armtune/config/format.hpp"
+#include "flag_values.hpp"
 
 namespace armtune::cli {
 
@@ -361,14 +362,21 @@ void register_verify_bounds(Registry& r) {
   CLI::App* sub = r.app->add_subcommand(
       "verify-bounds",
       "Check Theorem 1 (Lipschitz and error bounds of phi_delta) and Corollary 1 (the delta interval) numerically");
-  o->alpha_opt = sub->add_option("--alpha", o->alpha, "Terminal exponent alpha, in (0, 1)");
-  o->delta_opt = sub->add_option("--delta", o->delta, "Boundary-layer width delta, > 0 (unit of e)");
-  o->eps_opt = sub->add_option("--eps-max", o->eps_max, "Corollary 1: required maximum approximation error, > 0");
-  o->lip_opt = sub->add_option("--lip-max", o->lip_max, "Corollary 1: required maximum Lipschitz constant, > 0");
+  o->alpha_opt = add_number_flag(sub, "--alpha", o->alpha, Range::open(0.0, 1.0), "Terminal exponent alpha, in (0, 1)");
+  o->delta_opt =
+      add_number_flag(sub, "--delta", o->delta, Range::positive(), "Boundary-layer width delta, > 0 (unit of e)");
+  o->eps_opt = add_number_flag(sub, "--eps-max", o->eps_max, Range::positive(),
+                               "Corollary 1: required maximum approximation error, > 0");
+  o->lip_opt = add_number_flag(sub, "--lip-max", o->lip_max, Range::positive(),
+                               "Corollary 1: required maximum Lipschitz constant, > 0");
   sub->add_flag("--json", o->json, "Print one JSON object instead of text");
   auto* table = sub->add_flag("--table", o->table, "Sweep alpha x delta grids and print/write the table");
-  sub->add_option("--alphas", o->alphas, "--table: comma-separated alphas, e.g. 0.2,0.5,0.8")->needs(table);
-  sub->add_option("--deltas", o->deltas, "--table: comma-separated deltas, e.g. 1e-3,1e-2,1e-1")->needs(table);
+  add_numbers_flag(sub, "--alphas", o->alphas, Range::open(0.0, 1.0),
+                   "--table: comma-separated alphas, e.g. 0.2,0.5,0.8")
+      ->needs(table);
+  add_numbers_flag(sub, "--deltas", o->deltas, Range::positive(),
+                   "--table: comma-separated deltas, e.g. 1e-3,1e-2,1e-1")
+      ->needs(table);
   sub->add_option("--config", o->config,
                   "--table: a TOML with a [bounds] table (alphas, deltas), e.g. configs/bounds.toml")
       ->needs(table);
@@ -377,8 +385,8 @@ void register_verify_bounds(Registry& r) {
       sub->add_option("--run", o->run,
                       "Check the bounds along e1..eN of <DIR>/timeseries.csv (alpha, delta from <DIR>/record.json "
                       "unless given)");
-  sub->add_option("--window", o->window, "--run: difference quotients of samples up to this far apart")
-      ->capture_default_str()
+  add_integer_flag(sub, "--window", o->window, 1, 1000000,
+                   "--run: difference quotients of samples up to this far apart (default 8)")
       ->needs(run);
   table->excludes(run);
   r.add(sub, [o] { return run_verify_bounds(*o); });

@@ -2,8 +2,10 @@
 
 #include "armtune/config/config.hpp"
 #include "armtune/plants/plant.hpp"
+#include "armtune/toolkit/laws.hpp"
 #include "armtune/version.hpp"
 #include "commands.hpp"
+#include "flag_values.hpp"
 
 namespace armtune::cli {
 void add_set_option(CLI::App* sub, std::vector<std::string>& sets) {
@@ -14,16 +16,16 @@ void add_set_option(CLI::App* sub, std::vector<std::string>& sets) {
 }
 
 void add_plant_option(CLI::App* sub, std::string& plant) {
-  sub->add_option("--plant", plant, "Plant: " + join(plant_kind_names(), " | ") + " (default: the config's plant.kind)")
-      ->check(CLI::IsMember(plant_kind_names()));
+  add_choice_flag(sub, "--plant", plant, plant_kind_names(),
+                  "Plant: " + join(plant_kind_names(), " | ") + " (default: the config's plant.kind)");
 }
 
 void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller) {
   sub->add_option("--config", a.config, "Experiment config (TOML), e.g. configs/default.toml")->required();
   add_plant_option(sub, a.plant);
   if (with_controller) {
-    sub->add_option("--controller", a.controller,
-                    "Control law: computed-torque | itsmc | st-itsmc | rbf-iitsmc (default: the config's)");
+    add_choice_flag(sub, "--controller", a.controller, law_names(),
+                    "Control law: " + join(law_names(), " | ") + " (default: the config's)");
     sub->add_option("--params", a.params, "TOML of parameter values for the law (as `armtune tune` writes)");
   }
   add_set_option(sub, a.sets);
@@ -50,6 +52,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  } catch (const armtune::ConfigError& e) {  // a flag's value (flag_values.hpp)
+    std::cerr << "armtune: " << e.what() << "\n";
+    return 2;
   }
   try {
     for (auto& [sub, action] : reg.actions)

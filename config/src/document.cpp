@@ -33,9 +33,15 @@ void record_origin(const toml::table& t, const std::string& prefix, const std::s
   }
 }
 
-toml::table parse_with_base(const std::string& path, int depth, std::map<std::string, std::string>& origin) {
+// includer: the file whose `base` names `path` ("" for the file given on the command line).
+toml::table parse_with_base(const std::string& path, const std::string& includer, int depth,
+                            std::map<std::string, std::string>& origin) {
   if (depth > 8) throw ConfigError(path + ": base: more than 8 nested base files (a cycle?)");
-  if (!std::filesystem::exists(path)) throw ConfigError(path + ": no such file");
+  const std::string named = includer.empty() ? path : includer + ": base = \"" + path + "\"";
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw ConfigError(named + ": no such file");
+  if (std::filesystem::is_directory(status)) throw ConfigError(named + ": is a directory, not a config file");
   toml::table t;
   try {
     t = toml::parse_file(path);
@@ -51,7 +57,7 @@ toml::table parse_with_base(const std::string& path, int depth, std::map<std::st
   if (!base->is_string()) throw ConfigError(path + ": base: must be the path of a config file (a string)");
   std::filesystem::path bp(base->value_or(std::string()));
   if (bp.is_relative()) bp = std::filesystem::path(path).parent_path() / bp;
-  toml::table merged = parse_with_base(bp.lexically_normal().string(), depth + 1, origin);
+  toml::table merged = parse_with_base(bp.lexically_normal().string(), path, depth + 1, origin);
   t.erase("base");
   record_origin(t, "", path, origin);
   merge_into(merged, t);
@@ -62,7 +68,7 @@ toml::table parse_with_base(const std::string& path, int depth, std::map<std::st
 std::shared_ptr<ConfigDoc> ConfigDoc::load(const std::string& path, const std::vector<std::string>& overrides) {
   std::shared_ptr<ConfigDoc> doc(new ConfigDoc());
   doc->file_ = path;
-  doc->table_ = std::make_unique<toml::table>(parse_with_base(path, 0, doc->origin_));
+  doc->table_ = std::make_unique<toml::table>(parse_with_base(path, "", 0, doc->origin_));
   for (const auto& o : overrides) doc->apply_override(o);
   return doc;
 }

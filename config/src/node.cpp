@@ -23,6 +23,8 @@ std::string describe_node(const toml::node& n) {
     os << "an array of " << n.as_array()->size();
   } else if (n.is_boolean()) {
     os << (n.value_or(false) ? "true" : "false");
+  } else if (n.is_floating_point()) {
+    os << format_toml_float(n.value_or(0.0));  // 10.0 stays "10.0": an integer key says why it is refused
   } else if (n.is_number()) {
     os << format_number(n.value_or(0.0));
   } else {
@@ -108,6 +110,8 @@ double ConfigNode::to_number(const toml::node& n, const std::string& kp, const R
     throw ConfigError(file() + ": " + kp + origin + ": must be a number " + range.describe() + ", got " +
                       describe_node(n));
   const double x = n.value<double>().value_or(std::nan(""));
+  if (!std::isfinite(x))
+    throw ConfigError(file() + ": " + kp + origin + " = " + format_number(x) + ": must be finite, " + range.describe());
   if (!range.contains(x))
     throw ConfigError(file() + ": " + kp + origin + " = " + format_number(x) + ": must be " + range.describe());
   return x;

@@ -100,7 +100,7 @@ const FieldTable<StopCriteria>& stop_fields() {
   using S = StopCriteria;
   static const FieldTable<S> table(
       "stop",
-      {integer_field("budget", &S::max_evaluations, 1, kMaxCount, "evaluations, counted alike for every optimiser")
+      {integer_field("budget", &S::max_evaluations, 1, kMaxEvaluations, "evaluations, counted alike for every optimiser")
            .record_as("max_evaluations"),
        integer_field("iterations", &S::max_iterations, 1, kMaxCount, "iterations after the initial one; absent = off")
            .absent_means(FieldValue(std::uint64_t{std::numeric_limits<std::size_t>::max()}))

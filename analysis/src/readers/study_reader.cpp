@@ -24,13 +24,11 @@ std::vector<std::string> weight_names() {
   return names;
 }
 
-constexpr long kMaxRuns = 100000;
-
 const FieldTable<StudyConfig>& study_fields() {
   using S = StudyConfig;
   static const FieldTable<S> table(
       "study", {names_field("optimizers", &S::optimizers, optimizer_names(), "optimisers compared, each K times"),
-                integer_field("runs", &S::runs, 1, kMaxRuns, "K, seeded runs per optimiser"),
+                integer_field("runs", &S::runs, 1, kMaxStudyRuns, "K, seeded runs per optimiser"),
                 integer_field("seed_base", &S::seed_base, 0, std::numeric_limits<long>::max(),
                               "run r uses splitmix64(seed_base XOR splitmix64(r)); absent: the config's seed")
                     .optional()});
@@ -45,7 +43,7 @@ const FieldTable<SweepWeightsConfig>& sweep_weights_fields() {
                    canonical_weight_name),
        number_field("perturb", &W::perturb, Range::open(0.0, 1.0), "relative change: w -> w (1 +- perturb)"),
        choice_field("optimizer", &W::optimizer, optimizer_names(), "the optimiser that re-tunes each case"),
-       integer_field("runs", &W::runs, 1, kMaxRuns, "seeded runs per case"),
+       integer_field("runs", &W::runs, 1, kMaxStudyRuns, "seeded runs per case"),
        integer_field("seed_base", &W::seed_base, 0, std::numeric_limits<long>::max(), "as study.seed_base")
            .optional()});
   return table;

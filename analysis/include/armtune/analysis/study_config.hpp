@@ -11,6 +11,9 @@
 
 namespace armtune {
 
+// Cap on seeded runs per optimiser or per case (study.runs, sweep_weights.runs, --runs).
+inline constexpr long kMaxStudyRuns = 100000;
+
 // [study]: K independent runs per optimiser at one budget ([tuning].budget). Filled by
 // read_study (every key but seed_base required; the values are in configs/study-*.toml).
 struct StudyConfig {

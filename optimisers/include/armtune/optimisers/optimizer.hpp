@@ -18,6 +18,10 @@
 
 namespace armtune {
 
+// Cap on an evaluation budget (tuning.budget, --budget): 1e8 evaluations of a 20 s scenario are
+// years of CPU; a larger number is a typo (or a negative one wrapped to 2^64 - 5).
+inline constexpr long kMaxEvaluations = 100000000;
+
 // Stop when any enabled criterion holds. Every optimiser counts evaluations the same way: each
 // Objective::evaluate call is one, whether or not it was truncated by its bound.
 struct StopCriteria {
