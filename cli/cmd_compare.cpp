@@ -11,6 +11,8 @@
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
 #include "flag_values.hpp"
+#include "output_folder.hpp"
+#include "study_common.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -23,6 +25,7 @@ struct CompareOptions {
   ExperimentArgs x;
   std::string out = "out/compare";
   bool plots = false;
+  bool force = false;
   int threads = 0;
 };
 
@@ -92,6 +95,14 @@ int run_compare(const CompareOptions& o) {
     res.push_back({s, load_config(a).x, {}, 0.0});
   }
   const int n = res.front().x.nominal.dof();
+  nlohmann::json settings = nlohmann::json::array();
+  for (const SchemeResult& s : res)
+    settings.push_back({{"config", nlohmann::json::parse(s.x.doc->to_json())},
+                        {"plant", plant_kind_to_string(s.x.plant.kind)},
+                        {"parameters", params_json(s.x.selected(), n)}});
+  OutputFolder folder =
+      OutputFolder::open(o.out, {"compare", settings_fingerprint(settings)}, FolderAccess::exclusive, o.force);
+  Unit& files = folder.unit();
   if (o.threads < 0 || o.threads > static_cast<int>(kMaxThreads))
     throw ConfigError("--threads = " + std::to_string(o.threads) + ": must be in [0, " + std::to_string(kMaxThreads) +
                       "] (0 = every core)");
@@ -121,8 +132,8 @@ int run_compare(const CompareOptions& o) {
     rec["params_file"] = s.scheme.params;
     rec.update(result_json(s.r));
     rec["wall_seconds"] = s.wall;
-    write_file_atomic(o.out + "/" + s.scheme.name + "/record.json", rec.dump(2) + "\n");
-    write_file_atomic(o.out + "/" + s.scheme.name + "/timeseries.csv", timeseries_csv(s.r.trace));
+    files.stage(s.scheme.name + "/timeseries.csv", timeseries_csv(s.r.trace));
+    files.stage(s.scheme.name + "/record.json", rec.dump(2) + "\n");
     for (std::size_t i = 0; i < s.r.metrics.size(); ++i) {
       char buf[160];
       std::snprintf(buf, sizeof(buf), "%s,%zu,%.9g,%.9g,%.9g\n", s.scheme.name.c_str(), i + 1, s.r.metrics[i].mae_ss,
@@ -130,10 +141,11 @@ int run_compare(const CompareOptions& o) {
       csv += buf;
     }
   }
-  write_file_atomic(o.out + "/compare.csv", csv);
+  files.stage("compare.csv", csv);
   const std::string md = "## Steady-state MAE per joint, rad (paper Table 3)\n\n" + table(res, n, true, false) +
                          "\n## Chattering amplitude (peak-to-peak), N m\n\n" + table(res, n, true, true);
-  write_file_atomic(o.out + "/compare.md", md);
+  files.stage("compare.md", md);
+  files.commit();
 
   std::printf("Steady-state MAE per joint, rad (paper Table 3), %s plant\n%s\n",
               plant_kind_to_string(res.front().x.plant.kind), table(res, n, false, false).c_str());
@@ -147,9 +159,10 @@ int run_compare(const CompareOptions& o) {
     for (const auto& s : res) runs.push_back({s.scheme.name, o.out + "/" + s.scheme.name});
     const auto impacts = res.front().x.scenario.impact_times();
     const double zoom = impacts.empty() ? 0.5 * res.front().x.scenario.horizon : impacts.front();
-    for (const auto& f : plot_runs(o.out, runs, n, res.front().x.scenario.horizon, zoom))
-      std::printf("figure %s\n", f.c_str());
-    std::printf("figure %s\n", plot_mae_bars(o.out).c_str());
+    std::vector<std::string> figs = plot_runs(o.out, runs, n, res.front().x.scenario.horizon, zoom);
+    figs.push_back(plot_mae_bars(o.out));
+    files.adopt_figures(figs);
+    for (const auto& f : figs) std::printf("figure %s\n", f.c_str());
   }
   for (const auto& s : res)
     if (s.r.status != RunStatus::ok) return 1;
@@ -168,6 +181,7 @@ void register_compare(Registry& r) {
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
                    "Schemes run in parallel (default 0: every core)");
+  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
   sub->add_flag("--plots", o->plots, "Write PNG figures: tracking, errors, torques, MAE bars (paper Figs. 5-8)");
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_compare(*o); });

@@ -6,6 +6,8 @@
 #include "armtune/toolkit/experiment.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "output_folder.hpp"
+#include "study_common.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -18,10 +20,17 @@ struct SimulateOptions {
   ExperimentArgs x;
   std::string out = "out/simulate";
   bool plots = false;
+  bool force = false;
 };
 
 int run_simulate(const SimulateOptions& o) {
   const Experiment x = load_config(o.x).x;
+  const nlohmann::json settings = {{"config", nlohmann::json::parse(x.doc->to_json())},
+                                   {"plant", plant_kind_to_string(x.plant.kind)},
+                                   {"controller", law_to_string(x.controller)},
+                                   {"parameters", params_json(x.selected(), x.nominal.dof())}};
+  OutputFolder folder = OutputFolder::open(o.out, {"simulate", settings_fingerprint(settings)},
+                                           FolderAccess::exclusive, o.force);
   ClosedLoop loop = x.make_loop();
   RunOptions ro;
   ro.record = true;
@@ -40,8 +49,10 @@ int run_simulate(const SimulateOptions& o) {
   rec.update(result_json(r));
   rec["wall_seconds"] = wall;
   rec["us_per_tick"] = r.ticks > 0 ? 1e6 * wall / static_cast<double>(r.ticks) : 0.0;
-  write_file_atomic(o.out + "/timeseries.csv", timeseries_csv(r.trace));
-  write_file_atomic(o.out + "/record.json", rec.dump(2) + "\n");
+  Unit& files = folder.unit();
+  files.stage("timeseries.csv", timeseries_csv(r.trace));
+  files.stage("record.json", rec.dump(2) + "\n");
+  files.commit();
 
   std::printf("%s on the %s plant: %s%s%s, J = %.6g (J_ss %.4g, J_tv %.4g, J_os %.4g, J_ts %.4g)\n", law.c_str(),
               plant.c_str(), run_status_to_string(r.status), r.reason.empty() ? "" : ": ", r.reason.c_str(), r.J,
@@ -57,6 +68,7 @@ int run_simulate(const SimulateOptions& o) {
               o.out.c_str(), wall, rec["us_per_tick"].get<double>());
   if (o.plots) {
     const std::vector<std::string> figs = plot_run(o.out, law, x.nominal.dof(), x.scenario.impact_times());
+    files.adopt_figures(figs);
     for (const auto& f : figs) std::printf("figure %s\n", f.c_str());
   }
   return r.status == RunStatus::ok ? 0 : 1;
@@ -70,6 +82,7 @@ void register_simulate(Registry& r) {
   add_experiment_options(sub, o->x, true);
   sub->add_option("--out", o->out, "Output directory (record.json, timeseries.csv)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write PNG figures (gnuplot): tracking, errors, torques");
+  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
   r.add(sub, [o] { return run_simulate(*o); });
 }
 

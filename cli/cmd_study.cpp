@@ -28,6 +28,7 @@ struct StudyOptions {
   long threads = 0;
   std::string out = "out/study";
   bool plots = false;
+  bool force = false;
 };
 
 int run_study(const StudyOptions& o) {
@@ -47,7 +48,7 @@ int run_study(const StudyOptions& o) {
 
   const nlohmann::json settings = run_settings(l.x, base, {{"seed_base", sc.seed_base}});
   const std::string fp = settings_fingerprint(settings);
-  claim_output_dir(o.out, "study", settings);
+  OutputFolder folder = open_study_folder(o.out, "study", settings, o.force);
 
   std::vector<TuneJob> jobs;
   for (const std::string& name : sc.optimizers) {
@@ -67,7 +68,7 @@ int run_study(const StudyOptions& o) {
   std::fprintf(stderr, "study: %zu optimisers x %zu runs, budget %zu evaluations each, %s plant, output %s\n",
                sc.optimizers.size(), sc.runs, base.stop.max_evaluations, plant_kind_to_string(l.x.plant.kind),
                o.out.c_str());
-  run_jobs(jobs, "study");
+  run_jobs(folder, jobs, "study");
 
   // Everything below is read back from the run directories, so a resumed study writes the same
   // bytes as an uninterrupted one.
@@ -103,8 +104,9 @@ int run_study(const StudyOptions& o) {
       " evaluations per run. Run r uses seed splitmix64(seed_base XOR splitmix64(r)) with seed_base = " +
       std::to_string(sc.seed_base) + ", the same for every optimiser (common random numbers). Settings fingerprint " +
       fp + ".";
-  write_file_atomic(o.out + "/summary.csv", study_summary_csv(rows));
-  write_file_atomic(o.out + "/summary.md", study_summary_markdown(rows, "aspso", context));
+  folder.unit().stage("summary.csv", study_summary_csv(rows));
+  folder.unit().stage("summary.md", study_summary_markdown(rows, "aspso", context));
+  folder.unit().commit();
 
   std::printf("%-20s %4s %12s %12s %12s %10s %12s %11s %9s %6s\n", "optimizer", "runs", "best", "median", "mean", "std",
               "worst", "J1 MAE", "p", "A12");
@@ -119,8 +121,10 @@ int run_study(const StudyOptions& o) {
   std::printf("wrote %s/summary.csv, %s/summary.md and runs/<optimizer>/<r>/\n", o.out.c_str(), o.out.c_str());
   if (o.plots) {
     const std::string sub = std::to_string(sc.runs) + " runs, budget " + std::to_string(base.stop.max_evaluations);
-    std::printf("figure %s\n", plot_study_boxplot(o.out, series, sub).c_str());
-    std::printf("figure %s\n", plot_study_convergence(o.out, series, sub).c_str());
+    const std::vector<std::string> figs = {plot_study_boxplot(o.out, series, sub),
+                                           plot_study_convergence(o.out, series, sub)};
+    folder.unit().adopt_figures(figs);
+    for (const std::string& f : figs) std::printf("figure %s\n", f.c_str());
   }
   return 0;
 }
@@ -145,6 +149,7 @@ void register_study(Registry& r) {
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot.png (Fig. 15) and convergence.png (Fig. 14)");
+  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_study(*o); });
 }

@@ -28,6 +28,8 @@
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
 #include "flag_values.hpp"
+#include "output_folder.hpp"
+#include "study_common.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -48,6 +50,7 @@ struct SweepOptions {
               *loss_opt = nullptr, *loss_scale_opt = nullptr;
   std::string out;
   bool plots = false;
+  bool force = false;
 };
 
 std::string e3(double v) { return format_e(v, 3); }
@@ -174,6 +177,16 @@ int run_sweep_boundary(SweepOptions o) {
   validate(sweep);  // the flags' values, before anything runs
   validate(fit);
   if (o.out.empty()) o.out = "out/sweep-" + sweep.param;
+  const nlohmann::json settings = {{"config", nlohmann::json::parse(x.doc->to_json())},
+                                   {"plant", plant_kind_to_string(x.plant.kind)},
+                                   {"controller", law_to_string(x.controller)},
+                                   {"param", sweep.param},
+                                   {"span", sweep.span},
+                                   {"points", sweep.points},
+                                   {"fit", {fit.fit.model, fit.fit.loss, fit.relative_loss_scale}}};
+  OutputFolder folder =
+      OutputFolder::open(o.out, {"sweep-boundary", settings_fingerprint(settings)}, FolderAccess::exclusive, o.force);
+  Unit& files = folder.unit();
 
   Progress progress("sweep-boundary " + sweep.param + ": " + std::to_string(sweep.points) + " runs of " +
                     g4(x.scenario.horizon) + " s, " + law_to_string(x.controller) + " on the " +
@@ -224,13 +237,17 @@ int run_sweep_boundary(SweepOptions o) {
                          " s)\n\n" + points_table(sw) + "\n## Fits of " + fit.fit.model +
                          " models (x = " + (sw.param == "delta" ? "δ" : "multiplier·Φ_j") + ")\n\n" +
                          fits_table(fits, fit.fit.model);
-  write_file_atomic(o.out + "/sweep.csv", sweep_csv(sw));
-  write_file_atomic(o.out + "/fit.json", fj.dump(2) + "\n");
-  write_file_atomic(o.out + "/fit.md", md);
-  write_file_atomic(o.out + "/record.json", rec.dump(2) + "\n");
+  files.stage("sweep.csv", sweep_csv(sw));
+  files.stage("fit.json", fj.dump(2) + "\n");
+  files.stage("fit.md", md);
+  files.stage("record.json", rec.dump(2) + "\n");
+  files.commit();
   std::printf("%s\nwrote %s/sweep.csv, fit.json, fit.md, record.json (%.1f s wall)\n", md.c_str(), o.out.c_str(), wall);
-  if (o.plots)
-    for (const auto& f : plot_sweep(o.out, sw, fits, fit.fit.model)) std::printf("figure %s\n", f.c_str());
+  if (o.plots) {
+    const std::vector<std::string> figs = plot_sweep(o.out, sw, fits, fit.fit.model);
+    files.adopt_figures(figs);
+    for (const auto& f : figs) std::printf("figure %s\n", f.c_str());
+  }
   for (const auto& p : sw.points)
     if (p.status != RunStatus::ok) return 1;
   return 0;
@@ -262,6 +279,7 @@ void register_sweep_boundary(Registry& r) {
                                       "Robust loss scale as a fraction of the curve's median |y| "
                                       "(default: sweep_boundary.fit.relative_loss_scale)");
   sub->add_option("--out", o->out, "Output directory (default out/sweep-<param>)");
+  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
   sub->add_flag("--plots", o->plots, "Write sweep_<param>.png (joint 1) and sweep_<param>_joints.png (gnuplot)");
   r.add(sub, [o] { return run_sweep_boundary(*o); });
 }

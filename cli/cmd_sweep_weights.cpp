@@ -30,6 +30,7 @@ struct SweepWeightsOptions {
   long threads = 0;
   std::string out = "out/sweep-weights";
   bool plots = false;
+  bool force = false;
 };
 
 // Position of a canonical weight name in WeightVector.
@@ -69,7 +70,7 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   const nlohmann::json settings =
       run_settings(l.x, base_t, {{"seed_base", sw.seed_base}, {"optimizer", sw.optimizer}, {"perturb", sw.perturb}});
   const std::string fp = settings_fingerprint(settings);
-  claim_output_dir(o.out, "sweep-weights", settings);
+  OutputFolder folder = open_study_folder(o.out, "sweep-weights", settings, o.force);
 
   // The cases: the baseline, then each weight raised and lowered. Each is the config loaded again
   // with that weight set, so its record's config holds the weights it was tuned with.
@@ -112,7 +113,7 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   }
   std::fprintf(stderr, "sweep-weights: %zu cases x %zu runs with %s, budget %zu evaluations each, output %s\n",
                cases.size(), sw.runs, sw.optimizer.c_str(), base_t.stop.max_evaluations, o.out.c_str());
-  run_jobs(jobs, "sweep-weights");
+  run_jobs(folder, jobs, "sweep-weights");
 
   std::size_t k = 0;
   for (WeightCase& c : cases) {
@@ -130,19 +131,21 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
       " plant; each case re-tuned by " + sw.optimizer + " (" + std::to_string(sw.runs) + " run(s), budget " +
       std::to_string(base_t.stop.max_evaluations) + ", seed_base " + std::to_string(sw.seed_base) +
       "); weights changed by ±" + pct + ". Settings fingerprint " + fp + ".";
-  write_file_atomic(o.out + "/weights.csv", weight_sweep_csv(rows));
-  write_file_atomic(o.out + "/weights.md", weight_sweep_markdown(rows, context));
+  folder.unit().stage("weights.csv", weight_sweep_csv(rows));
+  folder.unit().stage("weights.md", weight_sweep_markdown(rows, context));
+  folder.unit().commit();
 
   std::printf("%-12s %10s %10s %12s %12s %14s\n", "case", "w_ss", "w_tv", "best J", "J1 MAE", "max chatter");
   for (const WeightRow& r : rows)
     std::printf("%-12s %10.4g %10.4g %12.6g %12.4e %14.5g\n", r.name.c_str(), r.weights[0], r.weights[1],
                 r.best_cost_mean, r.mae1_mean, r.chatter_max_mean);
   std::printf("wrote %s/weights.csv, %s/weights.md and runs/<case>/<r>/\n", o.out.c_str(), o.out.c_str());
-  if (o.plots)
-    std::printf("figure %s\n",
-                plot_weight_tradeoff(o.out, rows,
-                                     sw.optimizer + ", ±" + pct + ", " + std::to_string(sw.runs) + " run(s) per case")
-                    .c_str());
+  if (o.plots) {
+    const std::string fig = plot_weight_tradeoff(
+        o.out, rows, sw.optimizer + ", ±" + pct + ", " + std::to_string(sw.runs) + " run(s) per case");
+    folder.unit().adopt_figures({fig});
+    std::printf("figure %s\n", fig.c_str());
+  }
   return 0;
 }
 
@@ -172,6 +175,7 @@ void register_sweep_weights(Registry& r) {
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write tradeoff.png (MAE against chattering per case)");
+  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_sweep_weights(*o); });
 }

@@ -11,6 +11,8 @@
 #include "armtune/toolkit/tuning_cost.hpp"
 #include "commands.hpp"
 #include "flag_values.hpp"
+#include "output_folder.hpp"
+#include "study_common.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -28,7 +30,15 @@ struct TuneOptions {
   long threads = 0;
   std::string out = "out/tune";
   bool plots = false;
+  bool force = false;
 };
+
+// The re-run hint keeps every --set of the tuning run (quoted for a POSIX shell).
+std::string sets_text(const std::vector<std::string>& sets) {
+  std::string s;
+  for (const std::string& a : sets) s += " --set '" + a + "'";
+  return s;
+}
 
 int run_tune(const TuneOptions& o) {
   Loaded l = load_config(o.x);
@@ -36,14 +46,18 @@ int run_tune(const TuneOptions& o) {
   TuningConfig& t = *l.tuning;
   override_tuning(t, o.optimizer, o.budget, o.threads);
   const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : l.x.seed;
+  const std::string fp = settings_fingerprint(run_settings(l.x, t, {{"seed", seed}, {"optimizer", t.optimizer}}));
+  OutputFolder folder = OutputFolder::open(o.out, {"tune", fp}, FolderAccess::exclusive, o.force);
   const TuneResult res = tune(l.x, t, seed, /*progress=*/true);
 
   const std::string params = best_params_toml(l.x, t, res, seed);
-  write_file_atomic(o.out + "/best_params.toml", params);
-  write_file_atomic(o.out + "/convergence.csv", convergence_csv(res.opt.log));
+  Unit& files = folder.unit();
+  files.stage("best_params.toml", params);
+  files.stage("convergence.csv", convergence_csv(res.opt.log));
   nlohmann::json rec = tune_record(l.x, t, res, seed);
   rec["command"] = "tune";
-  write_file_atomic(o.out + "/record.json", rec.dump(2) + "\n");
+  files.stage("record.json", rec.dump(2) + "\n");
+  files.commit();
 
   std::printf("%s on the %s plant, seed %llu: best J = %.10g after %zu evaluations (%s), %.1f s wall\n",
               t.optimizer.c_str(), plant_kind_to_string(l.x.plant.kind), static_cast<unsigned long long>(seed),
@@ -58,9 +72,13 @@ int run_tune(const TuneOptions& o) {
               100.0 * res.tick_fraction, res.truncated, res.evaluations);
   std::printf("wrote %s/best_params.toml, %s/convergence.csv, %s/record.json\n", o.out.c_str(), o.out.c_str(),
               o.out.c_str());
-  std::printf("re-run: armtune simulate --config %s --plant %s --params %s/best_params.toml\n", o.x.config.c_str(),
-              plant_kind_to_string(l.x.plant.kind), o.out.c_str());
-  if (o.plots) std::printf("figure %s\n", plot_convergence(o.out, {{t.optimizer, o.out}}).c_str());
+  std::printf("re-run: armtune simulate --config %s --plant %s%s --params %s/best_params.toml\n", o.x.config.c_str(),
+              plant_kind_to_string(l.x.plant.kind), sets_text(o.x.sets).c_str(), o.out.c_str());
+  if (o.plots) {
+    const std::string fig = plot_convergence(o.out, {{t.optimizer, o.out}});
+    files.adopt_figures({fig});
+    std::printf("figure %s\n", fig.c_str());
+  }
   return 0;
 }
 
@@ -82,6 +100,7 @@ void register_tune(Registry& r) {
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");
+  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_tune(*o); });
 }

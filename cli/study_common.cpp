@@ -122,7 +122,17 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
 
 bool run_finished(const std::string& dir) { return fs::exists(dir + "/record.json"); }
 
-void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
+OutputFolder open_study_folder(const std::string& dir, const std::string& command, const nlohmann::json& settings,
+                               bool force) {
+  std::error_code ec;
+  if (!force && fs::is_regular_file(dir + "/study.json", ec)) claim_output_dir(dir, command, settings);
+  OutputFolder f = OutputFolder::open(dir, {command, settings_fingerprint(settings)}, FolderAccess::exclusive, force);
+  if (force) fs::remove(dir + "/study.json", ec);
+  claim_output_dir(dir, command, settings);
+  return f;
+}
+
+void run_jobs(const OutputFolder& folder, const std::vector<TuneJob>& jobs, const std::string& what) {
   std::vector<const TuneJob*> pending;
   std::size_t finished = 0;
   for (const TuneJob& j : jobs) {
@@ -145,13 +155,20 @@ void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
     const TuneJob& j = *pending[k];
     std::fprintf(stderr, "%s: %s, seed %llu (%zu of %zu to do)\n", what.c_str(), j.label.c_str(),
                  static_cast<unsigned long long>(j.seed), k + 1, pending.size());
+    const std::string rel = fs::path(j.dir).lexically_relative(folder.dir()).string();
+    std::optional<OutputFolder::Job> unit = folder.try_job(rel);
+    if (!unit) {
+      std::fprintf(stderr, "%s: %s is being run by another process; left to it\n", what.c_str(), j.label.c_str());
+      continue;
+    }
     const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, what + " " + j.label);
-    write_file_atomic(j.dir + "/convergence.csv", convergence_csv(r.opt.log));
-    write_file_atomic(j.dir + "/best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
+    unit->unit.stage("convergence.csv", convergence_csv(r.opt.log));
+    unit->unit.stage("best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
     nlohmann::json rec = tune_record(*j.x, j.tuning, r, j.seed);
     rec["command"] = j.command;
     rec["study"] = j.extra;
-    write_file_atomic(j.dir + "/record.json", rec.dump(2) + "\n");  // last: marks the run finished
+    unit->unit.stage("record.json", rec.dump(2) + "\n");
+    unit->unit.commit();  // record.json last: marks the run finished
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double left = el / static_cast<double>(k + 1) * static_cast<double>(pending.size() - k - 1);
     std::fprintf(stderr, "%s: %s: best J %.6g in %.1f s; %zu/%zu runs done, %.0f s elapsed, ~%.0f s left\n",

@@ -15,6 +15,7 @@
 #include "armtune/config/config.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
+#include "output_folder.hpp"
 
 namespace armtune::cli {
 
@@ -49,12 +50,19 @@ struct TuneJob {
 // True when dir/record.json exists.
 bool run_finished(const std::string& dir);
 
-// Runs the unfinished jobs in order (a finished one is skipped; "skipping N finished runs" on
-// stderr), writing each run's convergence.csv and best_params.toml, then record.json, as soon as
-// it ends. Progress on stderr: the running job, its best J, runs done and an ETA over all the
+// Runs the unfinished jobs of `folder` in order (a finished one is skipped; "skipping N finished
+// runs" on stderr; one whose job lock another process holds — a shard — is left to it), each a
+// unit of the folder committed as soon as it ends: convergence.csv, best_params.toml, then
+// record.json. Progress on stderr: the running job, its best J, runs done and an ETA over all the
 // runs still to do. Throws ConfigError (exit 2) if a finished run's record carries another
 // fingerprint than its job.
-void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what);
+void run_jobs(const OutputFolder& folder, const std::vector<TuneJob>& jobs, const std::string& what);
+
+// Opens `dir` for a study-like command (study, sweep-weights): an existing study.json is checked
+// first (its message names the differing settings), then OutputFolder::open, then study.json is
+// written when absent (claim_output_dir).
+OutputFolder open_study_folder(const std::string& dir, const std::string& command, const nlohmann::json& settings,
+                               bool force);
 
 // A finished run read back from dir/record.json (and convergence.csv for the curves).
 struct FinishedRun {

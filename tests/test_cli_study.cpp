@@ -42,7 +42,8 @@ const std::string kTiny = kTinyScenario + " --budget 8";
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> m;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) m[e.path().string()] = test::read_text(e.path());
+    if (e.is_regular_file() && e.path().string().find("/.armtune/") == std::string::npos)  // bookkeeping
+      m[e.path().string()] = test::read_text(e.path());
   return m;
 }
 

@@ -1,0 +1,301 @@
+#include "output_folder.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include "armtune/config/error.hpp"
+
+namespace armtune::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kMeta = ".armtune";
+const char* kRecord = "record.json";
+
+std::string meta(const std::string& dir, const std::string& name) { return dir + "/" + kMeta + "/" + name; }
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> read_lines(const std::string& path) {
+  std::vector<std::string> out;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+// Writes path through path.tmp.<pid> and a rename, with fsync; throws "cannot write <path>: …".
+void write_durable(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  auto fail = [&](int err) {
+    if (fd >= 0) ::close(fd);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
+  };
+  if (fd < 0) fail(errno);
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail(errno);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
+  }
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += n + "\n";
+  return s;
+}
+
+// The fault-injection hook of the crash tests: ARMTUNE_FAULT_COMMIT=N ends the process (as
+// kill -9 would) after N files of a commit are moved.
+int fault_after() {
+  const char* v = std::getenv("ARMTUNE_FAULT_COMMIT");
+  return v ? std::atoi(v) : -1;
+}
+
+// Removes `*.tmp.<pid>` of processes that no longer run (a crashed writer's leftovers).
+void remove_orphans(const std::string& dir) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const std::size_t at = name.rfind(".tmp.");
+    if (at == std::string::npos || !e.is_regular_file(ec)) continue;
+    const std::string pid = name.substr(at + 5);
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove(e.path(), ec);
+  }
+}
+
+// Refuses a path that cannot hold results, with the reason (exit 2 before any work).
+void check_writable(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw ConfigError("--out " + dir + ": is a file, not a folder");
+  fs::create_directories(fs::path(dir) / kMeta, ec);
+  if (ec) throw ConfigError("--out " + dir + ": cannot create the folder: " + ec.message());
+  const std::string probe = meta(dir, "probe.tmp." + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw ConfigError("--out " + dir + ": cannot write into the folder: " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+}  // namespace
+
+// ---- FolderLock ---------------------------------------------------------------------------------
+
+std::optional<FolderLock> FolderLock::take(const std::string& dir, FolderAccess access, const std::string& command,
+                                           bool or_nullopt) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / kMeta, ec);
+  const std::string path = meta(dir, "folder.lock");
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw ConfigError("--out " + dir + ": cannot lock the folder: " + std::strerror(errno));
+  const int how = (access == FolderAccess::exclusive ? LOCK_EX : LOCK_SH) | LOCK_NB;
+  if (::flock(fd, how) != 0) {
+    const int err = errno;
+    std::string holder = read_all(path);
+    while (!holder.empty() && holder.back() == '\n') holder.pop_back();
+    ::close(fd);
+    if (or_nullopt && err == EWOULDBLOCK) return std::nullopt;
+    if (err == EWOULDBLOCK)
+      throw ConfigError("--out " + dir + ": in use by another armtune (" + (holder.empty() ? "unknown" : holder) +
+                        "); wait for it to end or use another --out");
+    throw ConfigError("--out " + dir + ": cannot lock the folder: " + std::strerror(err));
+  }
+  // The holder's name, for the message a second writer gets (informational: not the lock).
+  const std::string me = "pid " + std::to_string(::getpid()) + ", armtune " + command + "\n";
+  if (::ftruncate(fd, 0) == 0) (void)!::pwrite(fd, me.data(), me.size(), 0);
+  return FolderLock(fd);
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the flock
+}
+
+// ---- Unit ---------------------------------------------------------------------------------------
+
+Unit::Unit(std::string dir) : dir_(std::move(dir)) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir_) / kMeta, ec);
+  recover();
+}
+
+void Unit::recover() {
+  std::error_code ec;
+  const std::string journal = meta(dir_, "commit"), staging = meta(dir_, "staging");
+  if (fs::exists(journal, ec)) {
+    // Committed but not finished: roll forward (each move is idempotent).
+    std::vector<std::string> names = read_lines(journal);
+    const std::vector<std::string> old = files();
+    for (const std::string& n : names)
+      if (fs::exists(staging + "/" + n, ec)) fs::rename(staging + "/" + n, dir_ + "/" + n, ec);
+    const std::set<std::string> now(names.begin(), names.end());
+    for (const std::string& n : old)
+      if (!now.count(n)) fs::remove(dir_ + "/" + n, ec);
+    write_durable(meta(dir_, "files"), joined(names));
+    fs::remove(journal, ec);
+  }
+  fs::remove_all(staging, ec);  // an uncommitted stage: the previous result stays
+  remove_orphans(dir_);
+  remove_orphans(dir_ + "/" + kMeta);
+}
+
+void Unit::stage(const std::string& name, const std::string& content) {
+  const fs::path p = fs::path(meta(dir_, "staging")) / name;
+  std::error_code ec;
+  fs::create_directories(p.parent_path(), ec);
+  try {
+    if (ec) throw std::runtime_error("cannot write " + p.string() + ": " + ec.message());
+    write_durable(p.string(), content);
+  } catch (...) {
+    fs::remove_all(meta(dir_, "staging"), ec);
+    staged_.clear();
+    throw;
+  }
+  if (std::find(staged_.begin(), staged_.end(), name) == staged_.end()) staged_.push_back(name);
+}
+
+void Unit::commit(const std::vector<std::string>& keep) {
+  std::vector<std::string> order = staged_;
+  // record.json last: a reader that finds it finds every other file of the run.
+  std::stable_partition(order.begin(), order.end(), [](const std::string& n) { return n != kRecord; });
+  std::vector<std::string> names = order;
+  const std::vector<std::string> old = files();
+  for (const std::string& k : keep)
+    if (std::find(names.begin(), names.end(), k) == names.end() && std::find(old.begin(), old.end(), k) != old.end())
+      names.push_back(k);
+  write_durable(meta(dir_, "commit"), joined(names));  // the commit point
+  const int crash = fault_after();
+  std::error_code ec;
+  int moved = 0;
+  for (const std::string& n : order) {
+    fs::create_directories((fs::path(dir_) / n).parent_path(), ec);
+    fs::rename(meta(dir_, "staging") + "/" + n, dir_ + "/" + n, ec);
+    if (ec) throw std::runtime_error("cannot move " + n + " into " + dir_ + ": " + ec.message());
+    if (++moved == crash) ::_exit(137);
+  }
+  const std::set<std::string> now(names.begin(), names.end());
+  for (const std::string& n : old)
+    if (!now.count(n)) fs::remove(dir_ + "/" + n, ec);
+  write_durable(meta(dir_, "files"), joined(names));
+  fs::remove(meta(dir_, "commit"), ec);
+  fs::remove_all(meta(dir_, "staging"), ec);
+  staged_.clear();
+}
+
+void Unit::adopt(const std::vector<std::string>& names) {
+  std::vector<std::string> all = files();
+  for (const std::string& n : names)
+    if (std::find(all.begin(), all.end(), n) == all.end()) all.push_back(n);
+  write_durable(meta(dir_, "files"), joined(all));
+}
+
+void Unit::adopt_figures(const std::vector<std::string>& pngs) {
+  std::vector<std::string> names;
+  for (const std::string& p : pngs) {
+    const std::string rel = fs::path(p).lexically_relative(dir_).string();
+    names.push_back(rel);
+    if (rel.size() > 4 && rel.compare(rel.size() - 4, 4, ".png") == 0)
+      names.push_back(rel.substr(0, rel.size() - 4) + ".gp");
+  }
+  adopt(names);
+}
+
+std::vector<std::string> Unit::files() const { return read_lines(meta(dir_, "files")); }
+
+// ---- OutputFolder -------------------------------------------------------------------------------
+
+OutputFolder OutputFolder::open(const std::string& dir, const FolderClaim& claim, FolderAccess access, bool force) {
+  std::error_code ec;
+  const bool existed = fs::exists(dir, ec);
+  check_writable(dir);
+  std::optional<FolderLock> lock = [&] {
+    try {
+      return FolderLock::take(dir, access, claim.command);
+    } catch (...) {
+      if (!existed) fs::remove_all(dir, ec);
+      throw;
+    }
+  }();
+  OutputFolder f(dir, std::move(*lock));
+  f.created_ = !existed;
+  const std::string marker = meta(dir, "folder.json");
+  if (fs::exists(marker, ec) && !force) {
+    nlohmann::json old;
+    try {
+      old = nlohmann::json::parse(read_all(marker));
+    } catch (const nlohmann::json::exception&) {
+      throw ConfigError(marker + ": not a valid marker; use --force to replace the folder's results");
+    }
+    const std::string cmd = old.value("command", std::string()), fp = old.value("fingerprint", std::string());
+    if (cmd != claim.command)
+      throw ConfigError("--out " + dir + ": holds the results of `armtune " + cmd + "`, not of `armtune " +
+                        claim.command + "`; use another --out, or --force to replace them");
+    if (fp != claim.fingerprint)
+      throw ConfigError("--out " + dir + ": holds the results of another `armtune " + cmd + "` run (fingerprint " + fp +
+                        ", this run " + claim.fingerprint + "); use another --out, or --force to replace them");
+  } else {
+    // A legacy folder (results without a marker) is claimed as it is: its files are not in a
+    // manifest, so none is removed.
+    const nlohmann::json j = {{"command", claim.command}, {"fingerprint", claim.fingerprint}};
+    try {
+      write_durable(marker, j.dump(2) + "\n");
+    } catch (const std::runtime_error& e) {
+      throw ConfigError(std::string("--out ") + dir + ": " + e.what());
+    }
+  }
+  f.unit_.emplace(dir);
+  return f;
+}
+
+OutputFolder::~OutputFolder() {
+  if (!created_ || dir_.empty()) return;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_, ec))
+    if (e.path().filename() != kMeta) return;  // a result (or a job folder) is there: keep it
+  fs::remove_all(dir_, ec);
+}
+
+std::optional<OutputFolder::Job> OutputFolder::try_job(const std::string& relative) const {
+  const std::string d = dir_ + "/" + relative;
+  std::optional<FolderLock> l = FolderLock::take(d, FolderAccess::exclusive, "job", /*or_nullopt=*/true);
+  if (!l) return std::nullopt;
+  return Job{std::move(*l), Unit(d)};
+}
+
+}  // namespace armtune::cli
