@@ -137,6 +137,7 @@ void register_study(Registry& r) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
   add_plant_option(sub, o->x.plant);
+  add_law_option(sub, o->x.law);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot.png (Fig. 15) and convergence.png (Fig. 14)");
   add_set_option(sub, o->x.sets);

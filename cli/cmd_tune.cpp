@@ -48,6 +48,8 @@ int run_tune(const TuneOptions& o) {
   const std::vector<std::string> labels = t.space.labels();
   const std::vector<double> phys = t.space.to_physical(res.opt.best_x.data());
   for (std::size_t k = 0; k < labels.size(); ++k) std::printf("  %-8s = %.6g\n", labels[k].c_str(), phys[k]);
+  for (const std::string& b : t.space.on_bound(res.opt.best_x.data()))
+    std::printf("note: on bound: %s — the optimum may lie beyond it; widen the bound to find out\n", b.c_str());
   std::printf("re-simulated: J = %.10g (%s), joint-1 steady-state MAE %.4e rad\n", res.best_run.J,
               run_status_to_string(res.best_run.status),
               res.best_run.metrics.empty() ? 0.0 : res.best_run.metrics[0].mae_ss);
@@ -55,8 +57,11 @@ int run_tune(const TuneOptions& o) {
               100.0 * res.tick_fraction, res.truncated, res.evaluations);
   std::printf("wrote %s/best_params.toml, %s/convergence.csv, %s/record.json\n", o.out.c_str(), o.out.c_str(),
               o.out.c_str());
-  std::printf("re-run: armtune simulate --config %s --plant %s --params %s/best_params.toml\n", o.x.config.c_str(),
-              plant_kind_to_string(l.x.plant.kind), o.out.c_str());
+  // --law changed the law: the re-run must name it, the file's `controller` may be another one.
+  const std::string law_opt =
+      o.x.law.empty() && t.law == l.x.controller ? "" : std::string(" --controller ") + law_to_string(t.law);
+  std::printf("re-run: armtune simulate --config %s --plant %s%s --params %s/best_params.toml\n", o.x.config.c_str(),
+              plant_kind_to_string(l.x.plant.kind), law_opt.c_str(), o.out.c_str());
   if (o.plots) std::printf("figure %s\n", plot_convergence(o.out, {{t.optimizer, o.out}}).c_str());
   return 0;
 }
@@ -75,6 +80,7 @@ void register_tune(Registry& r) {
                   "Evaluation budget (default: tuning.budget; given here it replaces the iteration cap)");
   sub->add_option("--threads", o->threads, "Evaluation threads (default: tuning.threads; 0 = every core)");
   add_plant_option(sub, o->x.plant);
+  add_law_option(sub, o->x.law);
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");
   add_set_option(sub, o->x.sets);

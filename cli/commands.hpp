@@ -31,6 +31,7 @@ void register_verify_bounds(Registry& r);
 void register_sweep_boundary(Registry& r);
 void register_study(Registry& r);
 void register_sweep_weights(Registry& r);
+void register_benchmark(Registry& r);
 
 // Options every experiment command shares.
 struct ExperimentArgs {
@@ -38,6 +39,7 @@ struct ExperimentArgs {
   std::string controller;
   std::string plant;
   std::string params;
+  std::string law;  // --law: the tuned law (tuning.law, and the controller unless --controller)
   std::vector<std::string> sets;
 };
 // Adds --config (required), --plant, --set and, when `with_controller`, --controller and
@@ -46,6 +48,10 @@ void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controll
 
 // Adds `--plant analytic|ode` (the plant kinds of plants/plant.hpp), stored in `plant`.
 void add_plant_option(CLI::App* sub, std::string& plant);
+
+// Adds `--law <name>` (the law whose [[tuning.space.<law>]] is tuned), stored in `law`; the
+// name is checked when the config is loaded (one line, exit 2).
+void add_law_option(CLI::App* sub, std::string& law);
 
 // Adds the common `--set key=value` option (repeatable) to a sub-command.
 void add_set_option(CLI::App* sub, std::vector<std::string>& sets);

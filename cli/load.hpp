@@ -20,6 +20,7 @@ struct Loaded {
   std::optional<StudyConfig> study;                   // when the file has a [study] table
   std::optional<SweepWeightsConfig> sweep_weights;    // when the file has a [sweep_weights] table
   std::optional<SweepBoundaryConfig> sweep_boundary;  // when the file has a [sweep_boundary] table
+  std::optional<BenchmarkConfig> benchmark;           // when the file has a [benchmark] table
 };
 
 // `params_file`, `controller`: as LoadOptions (empty = the config's).

@@ -2,6 +2,7 @@
 
 #include "armtune/config/config.hpp"
 #include "armtune/plants/plant.hpp"
+#include "armtune/toolkit/laws.hpp"
 #include "armtune/version.hpp"
 #include "commands.hpp"
 
@@ -16,6 +17,11 @@ void add_set_option(CLI::App* sub, std::vector<std::string>& sets) {
 void add_plant_option(CLI::App* sub, std::string& plant) {
   sub->add_option("--plant", plant, "Plant: " + join(plant_kind_names(), " | ") + " (default: the config's plant.kind)")
       ->check(CLI::IsMember(plant_kind_names()));
+}
+
+void add_law_option(CLI::App* sub, std::string& law) {
+  sub->add_option("--law", law,
+                  "Law to tune: " + join(law_names(), " | ") + " (default: tuning.law; its [[tuning.space.<law>]])");
 }
 
 void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller) {
@@ -45,6 +51,7 @@ int main(int argc, char** argv) {
   register_sweep_boundary(reg);
   register_study(reg);
   register_sweep_weights(reg);
+  register_benchmark(reg);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,7 +10,6 @@
 
 #include "armtune/toolkit/run_record.hpp"
 #include "field_json.hpp"
-#include "tune_outputs.hpp"
 
 namespace armtune::cli {
 
@@ -60,7 +59,7 @@ std::string optimizer_dir_name(const std::string& optimizer) {
 
 nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nlohmann::json& extra) {
   nlohmann::json config = nlohmann::json::parse(x.doc->to_json());
-  for (const char* k : {"base", "study", "sweep_weights", "sweep_boundary"}) config.erase(k);
+  for (const char* k : {"base", "study", "sweep_weights", "sweep_boundary", "benchmark"}) config.erase(k);
   if (config.contains("tuning")) {
     config["tuning"].erase("threads");
     config["tuning"].erase("optimizer");
@@ -122,6 +121,18 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
 
 bool run_finished(const std::string& dir) { return fs::exists(dir + "/record.json"); }
 
+TuneResult run_one_job(const TuneJob& j, const std::string& progress_label) {
+  const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, progress_label);
+  write_file_atomic(j.dir + "/convergence.csv", convergence_csv(r.opt.log));
+  write_file_atomic(j.dir + "/best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
+  if (j.after_tune) j.after_tune(j, r);
+  nlohmann::json rec = tune_record(*j.x, j.tuning, r, j.seed);
+  rec["command"] = j.command;
+  rec["study"] = j.extra;
+  write_file_atomic(j.dir + "/record.json", rec.dump(2) + "\n");  // last: marks the run finished
+  return r;
+}
+
 void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
   std::vector<const TuneJob*> pending;
   std::size_t finished = 0;
@@ -145,13 +156,7 @@ void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
     const TuneJob& j = *pending[k];
     std::fprintf(stderr, "%s: %s, seed %llu (%zu of %zu to do)\n", what.c_str(), j.label.c_str(),
                  static_cast<unsigned long long>(j.seed), k + 1, pending.size());
-    const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, what + " " + j.label);
-    write_file_atomic(j.dir + "/convergence.csv", convergence_csv(r.opt.log));
-    write_file_atomic(j.dir + "/best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
-    nlohmann::json rec = tune_record(*j.x, j.tuning, r, j.seed);
-    rec["command"] = j.command;
-    rec["study"] = j.extra;
-    write_file_atomic(j.dir + "/record.json", rec.dump(2) + "\n");  // last: marks the run finished
+    const TuneResult r = run_one_job(j, what + " " + j.label);
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double left = el / static_cast<double>(k + 1) * static_cast<double>(pending.size() - k - 1);
     std::fprintf(stderr, "%s: %s: best J %.6g in %.1f s; %zu/%zu runs done, %.0f s elapsed, ~%.0f s left\n",

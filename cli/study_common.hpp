@@ -5,16 +5,17 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "armtune/analysis/study_summary.hpp"
 #include "armtune/config/config.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
+#include "tune_outputs.hpp"
 
 namespace armtune::cli {
 
@@ -37,17 +38,27 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
 
 // One tuning run of a study: where it goes and what it runs.
 struct TuneJob {
-  std::string label;         // progress label, e.g. "aspso run 3/5"
-  std::string dir;           // run directory (record.json, convergence.csv, best_params.toml)
+  std::string label;  // progress label, e.g. "aspso run 3/5"
+  std::string dir;    // run directory (record.json, convergence.csv, best_params.toml)
   const Experiment* x = nullptr;
-  TuningConfig tuning;       // optimiser and budget already chosen
+  TuningConfig tuning;  // optimiser and budget already chosen
   std::uint64_t seed = 0;
-  std::string command;       // "study" | "sweep-weights", stored in the record
-  nlohmann::json extra;      // stored under record["study"] (must hold "fingerprint")
+  std::string command;   // "study" | "sweep-weights" | "benchmark", stored in the record
+  nlohmann::json extra;  // stored under record["study"] (must hold "fingerprint")
+  // Called once the run's convergence.csv and best_params.toml are written and before its
+  // record.json (so what it writes into `dir` is part of the finished run), e.g. the benchmark's
+  // re-simulation on the validation scenarios. Empty: nothing.
+  std::function<void(const TuneJob&, const TuneResult&)> after_tune;
 };
 
 // True when dir/record.json exists.
 bool run_finished(const std::string& dir);
+
+// Runs one job whatever its state: tunes, writes convergence.csv and best_params.toml, calls
+// after_tune, then writes record.json (atomically and last: it marks the run finished). The unit
+// of work of run_jobs (and of any other distribution of a job list). `progress_label`: the label
+// of the tuner's progress lines.
+TuneResult run_one_job(const TuneJob& job, const std::string& progress_label);
 
 // Runs the unfinished jobs in order (a finished one is skipped; "skipping N finished runs" on
 // stderr), writing each run's convergence.csv and best_params.toml, then record.json, as soon as

@@ -61,7 +61,7 @@ std::string log_tics(const char* axis, double lo, double hi) {
 }  // namespace
 
 std::string plot_study_boxplot(const std::string& out_dir, const std::vector<StudySeries>& series,
-                               const std::string& subtitle) {
+                               const std::string& subtitle, const std::string& name, const std::string& what) {
   std::ostringstream os;
   os << "set terminal pngcairo noenhanced font 'Sans,12' size 1100,700\n";
   double lo = INFINITY, hi = -INFINITY;
@@ -78,7 +78,7 @@ std::string plot_study_boxplot(const std::string& out_dir, const std::vector<Stu
     }
     os << "EOD\n";
   }
-  os << "set title " << quoted("Best cost per run (" + subtitle + ")") << "\n"
+  os << "set title " << quoted(what + " (" + subtitle + ")") << "\n"
      << "set ylabel 'best cost J (lower is better)'\nset grid ytics lc rgb '#dddddd'\nset key off\n"
      << "set style fill solid 0.25 border -1\nset style boxplot nooutliers\nset boxwidth 0.5\n"
      << "set xrange [0.4:" << series.size() + 0.6 << "]\nset xtics (";
@@ -91,7 +91,7 @@ std::string plot_study_boxplot(const std::string& out_dir, const std::vector<Stu
     os << (k ? ", \\\n     " : "") << "$c" << k << " using (" << k + 1 << "):2 with boxplot lc rgb '" << colour(k)
        << "' lw 1.5, $c" << k << " using 1:2 with points pt 7 ps 0.9 lc rgb '" << colour(k) << "'";
   os << "\n";
-  const std::string base = out_dir + "/boxplot";
+  const std::string base = out_dir + "/" + name;
   run_gnuplot(base + ".gp", os.str(), base + ".png");
   return base + ".png";
 }

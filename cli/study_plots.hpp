@@ -18,10 +18,12 @@ struct StudySeries {
   Band by_evaluations;             // the same against the evaluation count
 };
 
-// out_dir/boxplot.png: one box per optimiser of the runs' best costs, each run's point overlaid
+// out_dir/<name>.png (boxplot.png): one box per optimiser (or law) of the runs' best costs, each run's point overlaid
 // (log y when the costs span more than a decade). `subtitle`: e.g. "5 runs, budget 200".
+// `name`: the file's base name; `what`: the title before the subtitle.
 std::string plot_study_boxplot(const std::string& out_dir, const std::vector<StudySeries>& series,
-                               const std::string& subtitle);
+                               const std::string& subtitle, const std::string& name = "boxplot",
+                               const std::string& what = "Best cost per run");
 // out_dir/convergence.png: two panels, median best-so-far with a q1–q3 band per optimiser,
 // against iterations and against evaluations (log y).
 std::string plot_study_convergence(const std::string& out_dir, const std::vector<StudySeries>& series,

@@ -1,7 +1,9 @@
 #include "tune_outputs.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "armtune/toolkit/parallel.hpp"
@@ -75,9 +77,20 @@ std::string best_params_toml(const Experiment& x, const TuningConfig& t, const T
      << "# Load with: armtune simulate --config " << x.config_path << " --plant " << plant_kind_to_string(x.plant.kind)
      << " --params <this file>\n";
   os << params_toml(spec, x.nominal.dof());
-  os << "\n[meta]\noptimizer = \"" << t.optimizer << "\"\nseed = " << seed
+  // TOML integers are signed 64-bit: a study's run seed (a SplitMix64 output) may not fit, and an
+  // unreadable file could not be passed back with --params; such a seed is written as text.
+  const std::string seed_toml = seed <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
+                                    ? std::to_string(seed)
+                                    : "\"" + std::to_string(seed) + "\"";
+  os << "\n[meta]\noptimizer = \"" << t.optimizer << "\"\nseed = " << seed_toml
      << "\nbest_J = " << toml_float(r.opt.best_value) << "\nevaluations = " << r.opt.evaluations << "\nconfig = \""
      << x.config_path << "\"\nplant = \"" << plant_kind_to_string(x.plant.kind) << "\"\n";
+  const std::vector<std::string> on_bound = t.space.on_bound(r.opt.best_x.data());
+  if (!on_bound.empty()) {
+    os << "on_bound = [";
+    for (std::size_t k = 0; k < on_bound.size(); ++k) os << (k ? ", " : "") << "\"" << on_bound[k] << "\"";
+    os << "]  # the optimum sits on these bounds of the space: widen them to know whether it is one\n";
+  }
   return os.str();
 }
 
@@ -102,6 +115,8 @@ nlohmann::json tune_record(const Experiment& x, const TuningConfig& t, const Tun
   for (std::size_t k = 0; k < labels.size(); ++k) best[labels[k]] = phys[k];
   rec["best_theta"] = best;
   rec["best_x_normalised"] = r.opt.best_x;
+  // An optimum on a bound is reported, not hidden: the bound may be what stopped it.
+  rec["on_bound"] = t.space.on_bound(r.opt.best_x.data());
   rec["best_J"] = r.opt.best_value;
   rec["evaluations"] = r.opt.evaluations;
   rec["iterations"] = r.opt.iterations;

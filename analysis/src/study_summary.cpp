@@ -8,22 +8,25 @@
 #include <tuple>
 
 namespace armtune {
-namespace {
 
-// "%.10g", or "" for NaN: CSV cells.
-std::string cell(double v) {
+std::string csv_cell(double v) {
   if (std::isnan(v)) return "";
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%.10g", v);
   return buf;
 }
-// "%.4g", or "–" for NaN or ±inf (e.g. a ratio to a zero spread): markdown cells.
-std::string md(double v, const char* fmt = "%.4g") {
+
+std::string md_cell(double v, const char* fmt) {
   if (!std::isfinite(v)) return "–";
   char buf[40];
   std::snprintf(buf, sizeof(buf), fmt, v);
   return buf;
 }
+
+namespace {
+
+std::string cell(double v) { return csv_cell(v); }
+std::string md(double v, const char* fmt = "%.4g") { return md_cell(v, fmt); }
 
 // Mean and sample standard deviation of the finite values (NaN when there are none / fewer
 // than two).

@@ -14,7 +14,8 @@ ParameterSpace::ParameterSpace(Law law, int n, std::vector<ParameterDef> defs)
     : law_(law), n_(n), defs_(std::move(defs)) {
   for (std::size_t i = 0; i < defs_.size(); ++i) {
     const ParameterDef& d = defs_[i];
-    const std::string where = "tuning.parameter[" + std::to_string(i) + "] (" + d.label() + ")";
+    const std::string where =
+        std::string("tuning.space.") + law_to_string(law_) + "[" + std::to_string(i) + "] (" + d.label() + ")";
     const ParameterInfo* info = nullptr;
     try {
       info = &parameter_of(law_, d.name);
@@ -72,6 +73,17 @@ std::vector<double> ParameterSpace::to_normalised(const std::vector<double>& phy
                        : (physical[k] - d.lower) / (d.upper - d.lower);
   }
   return x;
+}
+
+std::vector<std::string> ParameterSpace::on_bound(const double* x, double tolerance) const {
+  std::vector<std::string> out;
+  const std::vector<double> p = to_physical(x);
+  for (std::size_t k = 0; k < tuned_.size(); ++k) {
+    const ParameterDef& d = defs_[tuned_[k]];
+    if (x[k] <= tolerance) out.push_back(d.label() + " = " + format_number(p[k]) + " (lower bound)");
+    if (x[k] >= 1.0 - tolerance) out.push_back(d.label() + " = " + format_number(p[k]) + " (upper bound)");
+  }
+  return out;
 }
 
 void ParameterSpace::apply(const double* x, ControllerSpec& spec) const {

@@ -15,7 +15,12 @@ TuningConfig read_tuning(const ConfigNode& node, int n) {
   aspso_fields().read(node.child("aspso"), t.settings.aspso, &node);
   pso_fields().read(node.child("pso"), t.settings.pso, &node);
   nlopt_fields().read(node.child("nlopt"), t.settings.nlopt);
-  t.space = read_parameter_space(node, t.law, n);
+  t.spaces = read_parameter_spaces(node, n);
+  const auto it = t.spaces.find(t.law);
+  if (it == t.spaces.end())
+    node.fail("space", std::string("missing the space of tuning.law = \"") + law_to_string(t.law) + "\": add [[" +
+                           node.key_path("space") + "." + law_to_string(t.law) + "]] entries");
+  t.space = it->second;
   return t;
 }
 

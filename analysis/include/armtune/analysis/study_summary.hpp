@@ -26,6 +26,11 @@ std::uint64_t study_run_seed(std::uint64_t seed_base, std::size_t run);
 // --- Optimiser study ---------------------------------------------------------------------------
 inline constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 
+// Table cells of the study and benchmark tables: CSV "%.10g" ("" for NaN); markdown `fmt` ("–"
+// for NaN or ±inf, e.g. a ratio to a zero spread).
+std::string csv_cell(double v);
+std::string md_cell(double v, const char* fmt = "%.4g");
+
 // One finished run of an optimiser.
 struct StudyRun {
   double best_cost = kMissing;     // best J found (finite)

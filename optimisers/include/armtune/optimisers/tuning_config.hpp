@@ -2,6 +2,7 @@
 // and the parameter space (method.md §6.5, §7). Every value validated on load.
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "armtune/optimisers/optimizer.hpp"
@@ -15,7 +16,8 @@ struct TuningConfig {
   StopCriteria stop;
   OptimizerSettings settings;
   std::size_t threads = 0;  // 0 = every core
-  ParameterSpace space;
+  ParameterSpace space;     // the space of `law` (one of `spaces`)
+  std::map<Law, ParameterSpace> spaces;  // every [[tuning.space.<law>]] of the config
 };
 
 // Applies the command-line choices over a loaded config (empty/0 = keep); validates again.

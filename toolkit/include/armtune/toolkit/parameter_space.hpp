@@ -23,6 +23,11 @@ struct ParameterDef {
   std::string label() const;
 };
 
+// How close (in the normalised coordinate, i.e. a fraction of the range in the entry's scale) a
+// tuned value must be to a bound to be reported as on it: 0.1 % of the range, well below the
+// spread of a converged swarm's best positions and above the rounding of to_normalised.
+inline constexpr double kOnBoundTolerance = 1e-3;
+
 class ParameterSpace {
  public:
   ParameterSpace() = default;
@@ -41,6 +46,10 @@ class ParameterSpace {
   std::vector<double> to_physical(const double* x) const;
   // physical (D) -> normalised (D).
   std::vector<double> to_normalised(const std::vector<double>& physical) const;
+  // The tuned entries whose normalised value at x lies within `tolerance` of 0 or 1 (an
+  // optimum on a bound: the bound, not the cost, may have stopped it), as "eta5 = 3000 (upper
+  // bound)", in coordinate order.
+  std::vector<std::string> on_bound(const double* x, double tolerance = kOnBoundTolerance) const;
   // Writes the fixed values and the tuned values at x into `spec` (of law()).
   void apply(const double* x, ControllerSpec& spec) const;
 

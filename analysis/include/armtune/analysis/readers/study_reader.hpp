@@ -16,5 +16,8 @@ namespace armtune {
 StudyConfig read_study(const ConfigNode& node, std::uint64_t default_seed);
 // Reads [sweep_weights] (weights, perturb, optimizer, runs, seed_base); as read_study.
 SweepWeightsConfig read_sweep_weights(const ConfigNode& node, std::uint64_t default_seed);
+// Reads [benchmark] (laws, runs, seed_base, optimizer, [[benchmark.validation]] with name, config,
+// set); `config` is resolved against the directory of the config file. As read_study.
+BenchmarkConfig read_benchmark(const ConfigNode& node, std::uint64_t default_seed);
 
 }  // namespace armtune

@@ -7,8 +7,9 @@
 namespace armtune {
 
 // Reads [tuning] (law, optimizer, budget, iterations, stall_iterations, target, wall_seconds,
-// threads, early_termination, [tuning.aspso], [tuning.pso], [tuning.nlopt], [[tuning.parameter]])
-// for `law` on n joints. Throws ConfigError naming file, key and allowed range.
+// threads, early_termination, [tuning.aspso], [tuning.pso], [tuning.nlopt], [[tuning.space.<law>]])
+// on n joints; `space` is the space of `law`, which must be present. Throws ConfigError naming
+// file, key and allowed range.
 TuningConfig read_tuning(const ConfigNode& node, int n);
 
 }  // namespace armtune

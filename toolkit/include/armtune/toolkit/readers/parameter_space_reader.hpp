@@ -1,6 +1,8 @@
-// Reader of a [tuning] table's [[parameter]] entries (the tuned parameter space).
+// Reader of a [tuning] table's parameter spaces: one `[[tuning.space.<law>]]` array per law
+// (method.md §6.5), so one config can tune any of its laws and `tuning.law` (or --law) chooses.
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "armtune/config/node.hpp"
@@ -8,8 +10,10 @@
 
 namespace armtune {
 
-// Reads `[[parameter]]` entries (name, joint (0 = all, 1..n), lower, upper, scale = "linear" |
-// "log", tuned, value) of a [tuning] table. Throws ConfigError naming file and key.
-ParameterSpace read_parameter_space(const ConfigNode& node, Law law, int n);
+// Reads every `[[space.<law>]]` array of the [tuning] table `node` (entries: name, joint (0 =
+// all, 1..n), lower, upper, scale = "linear" | "log", tuned, value) — all of them, so a bad entry
+// of a law not tuned now is still reported. A key under `space` that is not a law name, an empty
+// array and the old `[[tuning.parameter]]` form throw ConfigError naming file and key.
+std::map<Law, ParameterSpace> read_parameter_spaces(const ConfigNode& node, int n);
 
 }  // namespace armtune

@@ -1,0 +1,233 @@
+// armtune benchmark: every law tuned K times at one budget and optimiser, each run's best θ
+// re-simulated on the training scenario and on held-out validation scenarios, with rank tests
+// against RBF-IITSMC (issue 11; method.md §8.6; docs/benchmark.md). Runs through the study
+// machinery (study_common.hpp): a job is one (law, run), resumable like a study.
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include "armtune/analysis/benchmark_summary.hpp"
+#include "armtune/analysis/study_config.hpp"
+#include "armtune/config/format.hpp"
+#include "armtune/toolkit/run_record.hpp"
+#include "benchmark_scenarios.hpp"
+#include "commands.hpp"
+#include "load.hpp"
+#include "study_common.hpp"
+#include "study_plots.hpp"
+
+namespace armtune::cli {
+
+namespace {
+
+constexpr const char* kReferenceLaw = "rbf-iitsmc";
+
+struct BenchmarkOptions {
+  ExperimentArgs x;
+  std::string laws, law, optimizer;
+  std::size_t runs = 0;
+  std::size_t budget = 0;
+  long seed_base = -1;
+  long threads = 0;
+  std::string out = "out/benchmark";
+  bool plots = false;
+};
+
+// Everything a benchmark runs, validated before any work.
+struct BenchmarkPlan {
+  BenchmarkConfig b;
+  Loaded base;                                                      // the config as given (its own law)
+  std::map<std::string, Loaded> per_law;                            // the config with tuning.law = the law
+  std::map<std::string, std::vector<BenchmarkScenario>> scenarios;  // per law: training, validation...
+  std::vector<std::string> scenario_names;
+  nlohmann::json settings;
+  std::string fingerprint;
+};
+
+BenchmarkConfig benchmark_config(const BenchmarkOptions& o, const Loaded& l) {
+  if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune benchmark needs a [tuning] table)");
+  if (!l.benchmark)
+    throw ConfigError(o.x.config + ": benchmark: missing (armtune benchmark needs a [benchmark] table: laws, runs)");
+  BenchmarkConfig b = *l.benchmark;
+  if (!o.laws.empty() && !o.law.empty()) throw ConfigError("--law " + o.law + ": give --law or --laws, not both");
+  if (!o.laws.empty() || !o.law.empty()) {
+    const std::string flag = o.laws.empty() ? "--law" : "--laws";
+    b.laws = split_list(o.laws.empty() ? o.law : o.laws);
+    validate_law_list(b.laws, flag + " " + (o.laws.empty() ? o.law : o.laws));
+  }
+  if (o.runs > 0) b.runs = o.runs;
+  if (o.seed_base >= 0) b.seed_base = static_cast<std::uint64_t>(o.seed_base);
+  if (!o.optimizer.empty()) b.optimizer = o.optimizer;
+  if (b.optimizer.empty()) b.optimizer = l.tuning->optimizer;
+  return b;
+}
+
+BenchmarkPlan make_plan(const BenchmarkOptions& o) {
+  BenchmarkPlan p{{}, load_config(o.x), {}, {}, {}, {}, {}};
+  p.b = benchmark_config(o, p.base);
+  TuningConfig base_tuning = *p.base.tuning;
+  override_tuning(base_tuning, p.b.optimizer, o.budget, o.threads);
+  for (const std::string& law : p.b.laws) {
+    ExperimentArgs a = o.x;
+    a.law = law;
+    p.per_law.emplace(law, load_config(a));
+    p.scenarios.emplace(law, load_benchmark_scenarios(o.x, p.b, law));
+  }
+  p.scenario_names.push_back(kTrainingScenario);
+  for (const ValidationScenario& v : p.b.validation) p.scenario_names.push_back(v.name);
+  // The law is chosen per job (like the optimiser of a study), so it is not a setting.
+  p.settings = run_settings(p.base.x, base_tuning,
+                            {{"seed_base", p.b.seed_base},
+                             {"optimizer", p.b.optimizer},
+                             {"validation", scenarios_settings(p.scenarios.begin()->second, p.b)}});
+  p.settings["config"].erase("controller");
+  p.settings["config"]["tuning"].erase("law");
+  p.fingerprint = settings_fingerprint(p.settings);
+  return p;
+}
+
+std::string run_dir(const std::string& out, const std::string& law, std::size_t r) {
+  return out + "/runs/" + law + "/" + std::to_string(r);
+}
+
+std::vector<TuneJob> benchmark_jobs(const BenchmarkOptions& o, const BenchmarkPlan& p) {
+  std::vector<TuneJob> jobs;
+  for (const std::string& law : p.b.laws) {
+    const Loaded& l = p.per_law.at(law);
+    const std::vector<BenchmarkScenario>* scenarios = &p.scenarios.at(law);
+    for (std::size_t r = 1; r <= p.b.runs; ++r) {
+      TuneJob j;
+      j.label = law + " run " + std::to_string(r) + "/" + std::to_string(p.b.runs);
+      j.dir = run_dir(o.out, law, r);
+      j.x = &l.x;
+      j.tuning = *l.tuning;
+      override_tuning(j.tuning, p.b.optimizer, o.budget, o.threads);
+      j.seed = study_run_seed(p.b.seed_base, r);
+      j.command = "benchmark";
+      j.extra = {
+          {"fingerprint", p.fingerprint}, {"law", law}, {"run", r}, {"seed_base", p.b.seed_base}, {"seed", j.seed}};
+      ExperimentArgs with_params = o.x;
+      with_params.law = law;
+      j.after_tune = [with_params, scenarios, r](const TuneJob& job, const TuneResult&) mutable {
+        // The tuned values as written to best_params.toml, so a resumed benchmark and this one
+        // re-simulate the same bits (the file round-trips every double).
+        with_params.params = job.dir + "/best_params.toml";
+        const Loaded tuned = load_config(with_params);
+        const std::vector<BenchmarkRow> rows =
+            resimulate_run(*scenarios, job.tuning.space, tuned.x.selected(), r, job.seed, "benchmark " + job.label);
+        write_file_atomic(job.dir + "/validation.csv", validation_csv(rows));
+      };
+      jobs.push_back(std::move(j));
+    }
+  }
+  return jobs;
+}
+
+// The runs whose optimum sits on a bound of the space (record.json "on_bound"), for summary.md.
+std::string on_bound_notes(const std::vector<TuneJob>& jobs) {
+  std::string s;
+  for (const TuneJob& j : jobs) {
+    const FinishedRun f = read_run(j.dir);
+    const nlohmann::json b = f.record.value("on_bound", nlohmann::json::array());
+    if (b.empty()) continue;
+    s += "- " + j.label + ":";
+    for (const nlohmann::json& e : b) s += " " + e.get<std::string>() + ";";
+    s += "\n";
+  }
+  if (s.empty()) return "No run's optimum sits on a bound of its space (tolerance 0.1 % of the range).";
+  return "Runs whose optimum sits on a bound of the space (within 0.1 % of the range; the optimum may lie "
+         "beyond it):\n\n" +
+         s;
+}
+
+void print_summary(const std::vector<BenchmarkSummaryRow>& rows) {
+  std::printf("%-16s %-12s %4s %4s %12s %11s %12s %9s %6s\n", "law", "scenario", "runs", "div", "J median", "J IQR",
+              "mae median", "p", "A12");
+  for (const BenchmarkSummaryRow& r : rows) {
+    std::printf("%-16s %-12s %4zu %4zu %12.6g %11.4g %12.4e ", r.law.c_str(), r.scenario.c_str(), r.runs, r.diverged,
+                r.J.median, r.J.iqr, r.mae_median);
+    if (r.compared)
+      std::printf("%9.3g %6.3f\n", r.mwu_p, r.a12);
+    else
+      std::printf("%9s %6s\n", "-", "-");
+  }
+}
+
+void write_plots(const BenchmarkOptions& o, const BenchmarkPlan& p, const std::vector<BenchmarkRow>& rows) {
+  const std::string sub = std::to_string(p.b.runs) + " runs per law, budget " +
+                          std::to_string(p.per_law.begin()->second.tuning->stop.max_evaluations);
+  for (const std::string& sc : p.scenario_names) {
+    std::vector<StudySeries> series;
+    for (const std::string& law : p.b.laws) {
+      StudySeries s;
+      s.optimizer = law;
+      for (const BenchmarkRow& r : rows)
+        if (r.law == law && r.scenario == sc) s.best_costs.push_back(r.J);
+      series.push_back(std::move(s));
+    }
+    std::printf("figure %s\n",
+                plot_study_boxplot(o.out, series, sub, "boxplot_" + sc, "J on scenario " + sc + " per run").c_str());
+  }
+}
+
+int run_benchmark(const BenchmarkOptions& o) {
+  const BenchmarkPlan p = make_plan(o);
+  claim_output_dir(o.out, "benchmark", p.settings);
+  const std::vector<TuneJob> jobs = benchmark_jobs(o, p);
+  std::fprintf(stderr,
+               "benchmark: %zu laws x %zu runs with %s, budget %zu evaluations each, %zu scenarios, output %s\n",
+               p.b.laws.size(), p.b.runs, p.b.optimizer.c_str(), jobs.front().tuning.stop.max_evaluations,
+               p.scenario_names.size(), o.out.c_str());
+  run_jobs(jobs, "benchmark");
+
+  // Read back from the run directories, so a resumed benchmark writes the same bytes.
+  std::vector<BenchmarkRow> rows;
+  for (const TuneJob& j : jobs) {
+    const std::vector<BenchmarkRow> r = read_validation_csv(j.dir + "/validation.csv");
+    rows.insert(rows.end(), r.begin(), r.end());
+  }
+  const std::vector<BenchmarkSummaryRow> summary = summarize_benchmark(rows, p.b.laws, p.scenario_names, kReferenceLaw);
+  const std::string context =
+      "Config `" + o.x.config + "`; laws " + join(p.b.laws) + "; " + std::to_string(p.b.runs) + " runs per law with " +
+      p.b.optimizer + ", budget " + std::to_string(jobs.front().tuning.stop.max_evaluations) +
+      " evaluations per run, on the training scenario; each run's best parameters re-simulated on the scenarios " +
+      join(p.scenario_names) +
+      ". Run r uses seed splitmix64(seed_base XOR splitmix64(r)) with seed_base = " + std::to_string(p.b.seed_base) +
+      ", the same for every law. Settings fingerprint " + p.fingerprint + ".";
+  write_file_atomic(o.out + "/benchmark.csv", benchmark_csv_header() + benchmark_csv_rows(rows));
+  write_file_atomic(o.out + "/summary.csv", benchmark_summary_csv(summary));
+  write_file_atomic(o.out + "/summary.md",
+                    benchmark_summary_markdown(summary, kReferenceLaw, context, on_bound_notes(jobs)));
+  print_summary(summary);
+  std::printf("wrote %s/benchmark.csv, %s/summary.csv, %s/summary.md and runs/<law>/<r>/\n", o.out.c_str(),
+              o.out.c_str(), o.out.c_str());
+  if (o.plots) write_plots(o, p, rows);
+  return 0;
+}
+
+}  // namespace
+
+void register_benchmark(Registry& r) {
+  auto o = std::make_shared<BenchmarkOptions>();
+  CLI::App* sub = r.app->add_subcommand(
+      "benchmark",
+      "K seeded tuning runs per law at one budget, re-simulated on validation scenarios, with rank tests against "
+      "rbf-iitsmc (resumable)");
+  sub->add_option("--config", o->x.config, "Config with [tuning] and [benchmark], e.g. configs/benchmark-quick.toml")
+      ->required();
+  sub->add_option("--laws", o->laws, "Comma-separated laws, e.g. itsmc,rbf-iitsmc (default: benchmark.laws)");
+  sub->add_option("--law", o->law, "One law only (the same as --laws with one name)");
+  sub->add_option("--optimizer", o->optimizer, "Optimiser of every run (default: benchmark.optimizer, else tuning's)");
+  sub->add_option("--runs", o->runs, "Runs per law K (default: benchmark.runs)")->check(CLI::PositiveNumber);
+  sub->add_option("--budget", o->budget, "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
+  sub->add_option("--seed-base", o->seed_base, "Seed base S (default: benchmark.seed_base, else the config's seed)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
+  add_plant_option(sub, o->x.plant);
+  sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
+  sub->add_flag("--plots", o->plots, "Write boxplot_<scenario>.png: J per run and law, one figure per scenario");
+  add_set_option(sub, o->x.sets);
+  r.add(sub, [o] { return run_benchmark(*o); });
+}
+
+}  // namespace armtune::cli
