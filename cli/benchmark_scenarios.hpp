@@ -1,4 +1,4 @@
-// The scenarios of `armtune benchmark` (method.md §8.6): the training scenario and the held-out
+// The scenarios of `armtune benchmark` (method.md §8.7): the training scenario and the held-out
 // validation scenarios of [[benchmark.validation]], each loaded (and so validated) once per law
 // before any run starts, and the re-simulation of one run's tuned parameters on all of them.
 #pragma once

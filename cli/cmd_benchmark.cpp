@@ -1,6 +1,6 @@
 // armtune benchmark: every law tuned K times at one budget and optimiser, each run's best θ
 // re-simulated on the training scenario and on held-out validation scenarios, with rank tests
-// against RBF-IITSMC (issue 11; method.md §8.6; docs/benchmark.md). Runs through the study
+// against RBF-IITSMC (issue 11; method.md §8.7; docs/law-benchmark.md). Runs through the study
 // machinery (study_common.hpp): a job is one (law, run), resumable like a study.
 #include <cstdio>
 #include <map>
@@ -25,6 +25,7 @@ constexpr const char* kReferenceLaw = "rbf-iitsmc";
 struct BenchmarkOptions {
   ExperimentArgs x;
   std::string laws, law, optimizer;
+  bool laws_given = false, law_given = false;  // given on the command line (even if empty)
   std::size_t runs = 0;
   std::size_t budget = 0;
   long seed_base = -1;
@@ -49,11 +50,12 @@ BenchmarkConfig benchmark_config(const BenchmarkOptions& o, const Loaded& l) {
   if (!l.benchmark)
     throw ConfigError(o.x.config + ": benchmark: missing (armtune benchmark needs a [benchmark] table: laws, runs)");
   BenchmarkConfig b = *l.benchmark;
-  if (!o.laws.empty() && !o.law.empty()) throw ConfigError("--law " + o.law + ": give --law or --laws, not both");
-  if (!o.laws.empty() || !o.law.empty()) {
-    const std::string flag = o.laws.empty() ? "--law" : "--laws";
-    b.laws = split_list(o.laws.empty() ? o.law : o.laws);
-    validate_law_list(b.laws, flag + " " + (o.laws.empty() ? o.law : o.laws));
+  if (o.laws_given && o.law_given) throw ConfigError("--law " + o.law + ": give --law or --laws, not both");
+  if (o.laws_given || o.law_given) {
+    const std::string text = o.laws_given ? o.laws : o.law;
+    b.laws = split_list(text);
+    validate_law_list(b.laws, (o.laws_given ? "--laws " : "--law ") + (text.empty() ? "''" : text));
+    if (o.law_given && b.laws.size() != 1) throw ConfigError("--law " + text + ": one law (use --laws for several)");
   }
   if (o.runs > 0) b.runs = o.runs;
   if (o.seed_base >= 0) b.seed_base = static_cast<std::uint64_t>(o.seed_base);
@@ -227,7 +229,11 @@ void register_benchmark(Registry& r) {
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot_<scenario>.png: J per run and law, one figure per scenario");
   add_set_option(sub, o->x.sets);
-  r.add(sub, [o] { return run_benchmark(*o); });
+  r.add(sub, [o, sub] {
+    o->laws_given = sub->count("--laws") > 0;
+    o->law_given = sub->count("--law") > 0;
+    return run_benchmark(*o);
+  });
 }
 
 }  // namespace armtune::cli

@@ -1,4 +1,4 @@
-// Tables of `armtune benchmark` (method.md §8.6). See benchmark_summary.hpp.
+// Tables of `armtune benchmark` (method.md §8.7). See benchmark_summary.hpp.
 #include "armtune/analysis/benchmark_summary.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The tables of `armtune benchmark` (method.md §8.6): one row per (law, run, scenario) of a tuned
+// The tables of `armtune benchmark` (method.md §8.7): one row per (law, run, scenario) of a tuned
 // θ re-simulated on the training and validation scenarios (benchmark.csv), and per law and
 // scenario the median and IQR of J and of the mean steady-state MAE, with a Mann–Whitney test and
 // the Vargha–Delaney A12 of each law's J against a reference law (summary.csv, summary.md).

@@ -30,7 +30,7 @@ struct SweepWeightsConfig {
 };
 
 // One held-out validation scenario of [benchmark] ([[benchmark.validation]]): a config file and/or
-// `--set`-style overrides. Every tuned θ is re-simulated on it (method.md §8.6).
+// `--set`-style overrides. Every tuned θ is re-simulated on it (method.md §8.7).
 struct ValidationScenario {
   std::string name;              // a row label of benchmark.csv: [a-z0-9_-]+, distinct, not "training"
   std::string config;            // resolved path; empty: the benchmark's own config (with its --set)
