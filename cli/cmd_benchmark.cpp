@@ -155,9 +155,9 @@ void print_summary(const std::vector<BenchmarkSummaryRow>& rows) {
   }
 }
 
-void write_plots(const BenchmarkOptions& o, const BenchmarkPlan& p, const std::vector<BenchmarkRow>& rows) {
-  const std::string sub = std::to_string(p.b.runs) + " runs per law, budget " +
-                          std::to_string(p.per_law.begin()->second.tuning->stop.max_evaluations);
+void write_plots(const BenchmarkOptions& o, const BenchmarkPlan& p, const std::vector<BenchmarkRow>& rows,
+                 std::size_t budget) {
+  const std::string sub = std::to_string(p.b.runs) + " runs per law, budget " + std::to_string(budget);
   for (const std::string& sc : p.scenario_names) {
     std::vector<StudySeries> series;
     for (const std::string& law : p.b.laws) {
@@ -203,7 +203,7 @@ int run_benchmark(const BenchmarkOptions& o) {
   print_summary(summary);
   std::printf("wrote %s/benchmark.csv, %s/summary.csv, %s/summary.md and runs/<law>/<r>/\n", o.out.c_str(),
               o.out.c_str(), o.out.c_str());
-  if (o.plots) write_plots(o, p, rows);
+  if (o.plots) write_plots(o, p, rows, jobs.front().tuning.stop.max_evaluations);
   return 0;
 }
 

@@ -1,8 +1,8 @@
 // `armtune benchmark` (issue 11) on a tiny problem (2 laws, 2 runs, 0.5 s on the analytic plant,
-// swarms of 4, 8 evaluations per run, three validation scenarios): the files and the exact
-// benchmark.csv header; each run's training row reproduces the tuned J bit for bit (the θ is read
-// back from best_params.toml); the CSVs are byte-identical at 1 and 2 threads and after one run's
-// files are deleted and the benchmark re-run (only that run is recomputed); a bad --laws or --law
+// swarms of 4, 8 evaluations per run, four validation scenarios): the files and the exact
+// benchmark.csv header; a validation run that diverges is a row with its penalty; each run's training row reproduces
+// the tuned J bit for bit (the θ is read back from best_params.toml); the CSVs are byte-identical at 1 and 2 threads
+// and after one run's files are deleted and the benchmark re-run (only that run is recomputed); a bad --laws or --law
 // is refused with exit 2, one line and nothing written. Also `tune --law`.
 #include <gtest/gtest.h>
 
@@ -35,7 +35,9 @@ std::string tiny_config() {
       << "[[benchmark.validation]]\nname = \"multisine\"\nconfig = \"tiny-multisine.toml\"\n"
       << "[[benchmark.validation]]\nname = \"ode\"\nset = [\"plant.kind=\\\"ode\\\"\"]\n"
       << "[[benchmark.validation]]\nname = \"heavy\"\n"
-      << "set = [\"scenario.perturbation.mass_factor=1.4\", \"scenario.perturbation.inertia_factor=1.4\"]\n";
+      << "set = [\"scenario.perturbation.mass_factor=1.4\", \"scenario.perturbation.inertia_factor=1.4\"]\n"
+      // an error bound just above e(0): every law's run there diverges at once
+      << "[[benchmark.validation]]\nname = \"tight\"\nset = [\"scenario.max_abs_error=0.0501\"]\n";
   std::ofstream(test::scratch_dir() / "tiny-multisine.toml")
       << "base = \"tiny.toml\"\n[scenario.reference]\noffset = 0.0\n"
       << "[[scenario.reference.component]]\namplitude = 0.3\nomega = 1.5\nphase = 0.0\n"
@@ -56,7 +58,7 @@ TEST(CliBenchmark, RunsReproducesTheTunedJResumesAndIsThreadIndependent) {
   ASSERT_EQ(two.code, 0) << two.err;
 
   const std::vector<std::string> rows = test::lines(test::read_text(d1 / "benchmark.csv"));
-  ASSERT_EQ(rows.size(), 1u + 2 * 2 * 4);  // header + laws x runs x (training + 3 validation)
+  ASSERT_EQ(rows.size(), 1u + 2 * 2 * 5);  // header + laws x runs x (training + 4 validation)
   EXPECT_EQ(rows[0], "law,run,seed,scenario,J,mae_ss_mean,mae_ss_max,chatter_pp_mean,max_tau_ratio,status");
   for (const char* law : {"itsmc", "rbf-iitsmc"})
     for (const char* r : {"1", "2"}) {
@@ -75,12 +77,20 @@ TEST(CliBenchmark, RunsReproducesTheTunedJResumesAndIsThreadIndependent) {
       }
       EXPECT_TRUE(found) << law << " " << r;
     }
+  // a diverged validation run is a row with its status and the (finite) penalty, not a failure
+  for (const std::string& l : rows) {
+    const std::vector<std::string> f = test::split_csv(l);
+    if (f[3] != "tight") continue;
+    EXPECT_EQ(f[9], "diverged") << l;
+    EXPECT_GT(std::strtod(f[4].c_str(), nullptr), 1e6) << l;  // above cost.ceiling
+  }
   const std::vector<std::string> summary = test::lines(test::read_text(d1 / "summary.csv"));
-  ASSERT_EQ(summary.size(), 1u + 2 * 4);
+  ASSERT_EQ(summary.size(), 1u + 2 * 5);
   const std::vector<std::string> itsmc = test::split_csv(summary[1]);
   EXPECT_EQ(itsmc[0] + "/" + itsmc[1], "itsmc/training");
-  EXPECT_FALSE(itsmc[12].empty());                 // mwu_p against rbf-iitsmc
-  EXPECT_EQ(test::split_csv(summary[5])[12], "");  // rbf-iitsmc is not tested against itself
+  EXPECT_FALSE(itsmc[12].empty());  // mwu_p against rbf-iitsmc
+  EXPECT_EQ(test::split_csv(summary[6])[0], "rbf-iitsmc");
+  EXPECT_EQ(test::split_csv(summary[6])[12], "");  // rbf-iitsmc is not tested against itself
 
   for (const char* f : {"benchmark.csv", "summary.csv", "summary.md"})
     EXPECT_EQ(test::read_text(d1 / f), test::read_text(d2 / f)) << f << " differs between 1 and 2 threads";
