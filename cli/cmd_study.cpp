@@ -147,6 +147,7 @@ void register_study(Registry& r) {
   add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
                    "Evaluation threads per run (default: tuning.threads; 0 = every core)");
   add_plant_option(sub, o->x.plant);
+  add_law_option(sub, o->x.law);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot.png (Fig. 15) and convergence.png (Fig. 14)");
   sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");

@@ -20,6 +20,11 @@ void add_plant_option(CLI::App* sub, std::string& plant) {
                   "Plant: " + join(plant_kind_names(), " | ") + " (default: the config's plant.kind)");
 }
 
+void add_law_option(CLI::App* sub, std::string& law) {
+  add_choice_flag(sub, "--law", law, law_names(),
+                  "Law to tune: " + join(law_names(), " | ") + " (default: tuning.law; its [[tuning.space.<law>]])");
+}
+
 void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller) {
   sub->add_option("--config", a.config, "Experiment config (TOML), e.g. configs/default.toml")->required();
   add_plant_option(sub, a.plant);
@@ -47,6 +52,7 @@ int main(int argc, char** argv) {
   register_sweep_boundary(reg);
   register_study(reg);
   register_sweep_weights(reg);
+  register_benchmark(reg);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

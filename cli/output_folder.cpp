@@ -190,7 +190,23 @@ void Unit::stage(const std::string& name, const std::string& content) {
   if (std::find(staged_.begin(), staged_.end(), name) == staged_.end()) staged_.push_back(name);
 }
 
+std::string Unit::staging_dir() const {
+  std::error_code ec;
+  fs::create_directories(meta(dir_, "staging"), ec);
+  return meta(dir_, "staging");
+}
+
 void Unit::commit(const std::vector<std::string>& keep) {
+  std::error_code ec;
+  const fs::path staging = meta(dir_, "staging");
+  for (auto it = fs::recursive_directory_iterator(staging, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const std::string rel = it->path().lexically_relative(staging).string();
+    if (it->is_regular_file() && rel.find(".tmp.") == std::string::npos &&
+        std::find(staged_.begin(), staged_.end(), rel) == staged_.end())
+      staged_.push_back(rel);
+  }
+  ec.clear();
   std::vector<std::string> order = staged_;
   // record.json last: a reader that finds it finds every other file of the run.
   std::stable_partition(order.begin(), order.end(), [](const std::string& n) { return n != kRecord; });
@@ -201,7 +217,6 @@ void Unit::commit(const std::vector<std::string>& keep) {
       names.push_back(k);
   write_durable(meta(dir_, "commit"), joined(names));  // the commit point
   const int crash = fault_after();
-  std::error_code ec;
   int moved = 0;
   for (const std::string& n : order) {
     fs::create_directories((fs::path(dir_) / n).parent_path(), ec);

@@ -67,6 +67,9 @@ class Unit {
   // Writes `content` to staging/<name> (name: a file name, may contain '/'); throws
   // std::runtime_error "cannot write <path>: <reason>" (ENOSPC, EROFS …) after removing staging.
   void stage(const std::string& name, const std::string& content);
+  // The staging folder (created): a file written into it directly (e.g. by a job's after_tune)
+  // is committed with the staged ones.
+  std::string staging_dir() const;
   // Commits the staged files (record.json last). `keep`: files of the manifest to keep although
   // not staged (e.g. record.json when only plots are added); every other earlier file goes.
   void commit(const std::vector<std::string>& keep = {});
