@@ -227,13 +227,7 @@ void register_benchmark(Registry& r) {
   add_list_flag(sub, "--laws", o->laws, law_names(), "Comma-separated laws, e.g. itsmc,rbf-iitsmc (default: benchmark.laws)");
   add_choice_flag(sub, "--law", o->law, law_names(), "One law only (the same as --laws with one name)");
   add_choice_flag(sub, "--optimizer", o->optimizer, optimizer_names(), "Optimiser of every run (default: benchmark.optimizer, else tuning's)");
-  add_integer_flag(sub, "--runs", o->runs, 1, kMaxStudyRuns, "Runs per law K (default: benchmark.runs)");
-  add_integer_flag(sub, "--budget", o->budget, 1, kMaxEvaluations,
-                   "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
-  add_integer_flag(sub, "--seed-base", o->seed_base, 0, std::numeric_limits<long>::max(),
-                   "Seed base S (default: benchmark.seed_base, else the config's seed)");
-  add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
-                   "Evaluation threads per run (default: tuning.threads; 0 = every core)");
+  add_run_set_flags(sub, o->runs, o->budget, o->seed_base, o->threads, "Runs per law K (default: benchmark.runs)", "benchmark");
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot_<scenario>.png: J per run and law, one figure per scenario");

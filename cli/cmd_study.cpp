@@ -139,13 +139,7 @@ void register_study(Registry& r) {
       ->required();
   add_list_flag(sub, "--optimizers", o->optimizers, optimizer_names(),
                 "Comma-separated optimisers, e.g. aspso,pso,nlopt:GN_CRS2_LM (default: study.optimizers)");
-  add_integer_flag(sub, "--runs", o->runs, 1, kMaxStudyRuns, "Runs per optimiser K (default: study.runs)");
-  add_integer_flag(sub, "--budget", o->budget, 1, kMaxEvaluations,
-                   "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
-  add_integer_flag(sub, "--seed-base", o->seed_base, 0, std::numeric_limits<long>::max(),
-                   "Seed base S (default: study.seed_base, else the config's seed)");
-  add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
-                   "Evaluation threads per run (default: tuning.threads; 0 = every core)");
+  add_run_set_flags(sub, o->runs, o->budget, o->seed_base, o->threads, "Runs per optimiser K (default: study.runs)", "study");
   add_plant_option(sub, o->x.plant);
   add_law_option(sub, o->x.law);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();

@@ -165,13 +165,7 @@ void register_sweep_weights(Registry& r) {
                   "Relative change, in (0, 1) (default: sweep_weights.perturb)");
   add_choice_flag(sub, "--optimizer", o->optimizer, optimizer_names(),
                   "Optimiser that re-tunes each case (default: sweep_weights.optimizer)");
-  add_integer_flag(sub, "--runs", o->runs, 1, kMaxStudyRuns, "Seeded runs per case (default: sweep_weights.runs)");
-  add_integer_flag(sub, "--budget", o->budget, 1, kMaxEvaluations,
-                   "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
-  add_integer_flag(sub, "--seed-base", o->seed_base, 0, std::numeric_limits<long>::max(),
-                   "Seed base S (default: sweep_weights.seed_base, else the config's seed)");
-  add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
-                   "Evaluation threads per run (default: tuning.threads; 0 = every core)");
+  add_run_set_flags(sub, o->runs, o->budget, o->seed_base, o->threads, "Seeded runs per case (default: sweep_weights.runs)", "sweep_weights");
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write tradeoff.png (MAE against chattering per case)");

@@ -53,6 +53,11 @@ void add_plant_option(CLI::App* sub, std::string& plant);
 // name is checked when the config is loaded (one line, exit 2).
 void add_law_option(CLI::App* sub, std::string& law);
 
+// Adds --runs, --budget, --seed-base and --threads of a command that runs K seeded tuning runs
+// (study, sweep-weights, benchmark); `table`: its config table, named in the help.
+void add_run_set_flags(CLI::App* sub, std::size_t& runs, std::size_t& budget, long& seed_base, long& threads,
+                       const std::string& runs_help, const std::string& table);
+
 // Adds the common `--set key=value` option (repeatable) to a sub-command.
 void add_set_option(CLI::App* sub, std::vector<std::string>& sets);
 

@@ -1,6 +1,10 @@
 #include <iostream>
+#include <limits>
 
+#include "armtune/analysis/study_config.hpp"
 #include "armtune/config/config.hpp"
+#include "armtune/optimisers/optimizer.hpp"
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/plants/plant.hpp"
 #include "armtune/toolkit/laws.hpp"
 #include "armtune/version.hpp"
@@ -13,6 +17,17 @@ void add_set_option(CLI::App* sub, std::vector<std::string>& sets) {
                   "Override a config value by its dotted path, e.g. --set scenario.horizon=4 "
                   "(repeatable; validated like the file)")
       ->type_name("KEY=VALUE");
+}
+
+void add_run_set_flags(CLI::App* sub, std::size_t& runs, std::size_t& budget, long& seed_base, long& threads,
+                       const std::string& runs_help, const std::string& table) {
+  add_integer_flag(sub, "--runs", runs, 1, kMaxStudyRuns, runs_help);
+  add_integer_flag(sub, "--budget", budget, 1, kMaxEvaluations,
+                   "Evaluations per run (default: tuning.budget; replaces the iteration cap)");
+  add_integer_flag(sub, "--seed-base", seed_base, 0, std::numeric_limits<long>::max(),
+                   "Seed base S (default: " + table + ".seed_base, else the config's seed)");
+  add_integer_flag(sub, "--threads", threads, 0, static_cast<long>(kMaxThreads),
+                   "Evaluation threads per run (default: tuning.threads; 0 = every core)");
 }
 
 void add_plant_option(CLI::App* sub, std::string& plant) {
