@@ -154,6 +154,25 @@ ArmModel perturbed(const ArmModel& nominal, const Perturbation& p) {
       link.com += off;
     }
   }
+  if (!(std::isfinite(p.payload_mass) && p.payload_mass >= 0.0))
+    throw std::invalid_argument("perturbed: Perturbation.payload_mass must be finite and >= 0");
+  // no payload leaves the last link exactly as the factors made it (bit-identical to no payload keys)
+  if (p.payload_mass > 0.0)
+    out.links.back() = with_payload(out.links.back(), p.payload_mass, p.payload_com, p.payload_inertia);
+  return out;
+}
+
+Link with_payload(const Link& link, double m_p, const Eigen::Vector3d& c_p, const Eigen::Matrix3d& I_p) {
+  if (!(std::isfinite(m_p) && m_p > 0.0)) throw std::invalid_argument("with_payload: mass must be finite and > 0");
+  if (!c_p.allFinite() || !I_p.allFinite()) throw std::invalid_argument("with_payload: CoM and inertia must be finite");
+  // I about c of a body of mass m whose CoM sits at d from c: I_own + m (|d|² E − d dᵀ)   (1.4a)
+  const auto shifted = [](double m, const Eigen::Vector3d& d) -> Eigen::Matrix3d {
+    return m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  };
+  Link out = link;
+  out.mass = link.mass + m_p;
+  out.com = (link.mass * link.com + m_p * c_p) / out.mass;
+  out.inertia = link.inertia + shifted(link.mass, link.com - out.com) + I_p + shifted(m_p, c_p - out.com);
   return out;
 }
 

@@ -18,6 +18,24 @@ Reference read_reference(const ConfigNode& node, int n) {
   return Reference(std::move(offset), std::move(comps));
 }
 
+namespace {
+// The optional payload on the last link (method.md §1.2): a mass, its CoM and principal moments
+// about it (a point mass when absent); CoM and moments only with a mass.
+void read_payload(const ConfigNode& p, Perturbation& out) {
+  out.payload_mass = p.number_or("payload_mass", 0.0, Range::non_negative());
+  for (const char* key : {"payload_com", "payload_inertia"})
+    if (p.has(key) && out.payload_mass == 0.0) p.fail(key, "needs payload_mass > 0");
+  if (p.has("payload_com")) out.payload_com = p.array("payload_com", 3, Range::any());
+  if (p.has("payload_inertia")) {
+    const Eigen::Vector3d I = p.array("payload_inertia", 3, Range::non_negative());
+    for (int a = 0; a < 3; ++a)
+      if (I[a] > I[(a + 1) % 3] + I[(a + 2) % 3])
+        p.fail("payload_inertia", "is not a rigid body's: each principal moment must be <= the sum of the other two");
+    out.payload_inertia = I.asDiagonal();
+  }
+}
+}  // namespace
+
 Scenario read_scenario(const ConfigNode& node, int n, double plant_step) {
   Scenario s;
   s.horizon = node.number("horizon", Range::positive());
@@ -55,6 +73,7 @@ Scenario read_scenario(const ConfigNode& node, int n, double plant_step) {
     const std::vector<double> flat = p.list("com_offset", Range::any(), 3 * n, 3 * n);
     for (int i = 0; i < n; ++i) s.perturbation.com_offset.emplace_back(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
   }
+  read_payload(p, s.perturbation);
 
   if (auto pr = node.child_optional("practical")) {
     s.practical.saturation = pr->boolean_or("saturation", false);

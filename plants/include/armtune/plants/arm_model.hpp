@@ -116,17 +116,28 @@ struct ArmModel {
 };
 
 // Checks what the algorithms rely on: as many links as joints (>= 1), every placement's kind
-// fitting its rotation, every inertial_at true to its inertial frame, unit joint axes matching their kinds, a DH table of 0 or n rows.
-// Throws std::invalid_argument naming the first problem.
+// fitting its rotation, every inertial_at true to its inertial frame, unit joint axes matching their kinds, a DH table
+// of 0 or n rows. Throws std::invalid_argument naming the first problem.
 void check_structure(const ArmModel& model);
 
 // Perturbation of a model (method.md §1.2 "nominal vs true"): per-link factors on mass and on the
-// inertia tensor, and CoM offsets (m, link k's inertial frame) added to the nominal CoM.
+// inertia tensor, CoM offsets (m, link k's inertial frame) added to the nominal CoM, and a payload
+// rigidly attached to the last link (method.md §1.2, (1.4a)), folded into that link after the
+// factors and offsets.
 struct Perturbation {
-  Eigen::VectorXd mass_factor;              // (n), 1 = nominal
-  Eigen::VectorXd inertia_factor;           // (n)
-  std::vector<Eigen::Vector3d> com_offset;  // (n) or empty
+  Eigen::VectorXd mass_factor;                            // (n), 1 = nominal
+  Eigen::VectorXd inertia_factor;                         // (n)
+  std::vector<Eigen::Vector3d> com_offset;                // (n) or empty
+  double payload_mass = 0.0;                              // kg, >= 0; 0 = no payload (the last link is left untouched)
+  Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();  // payload CoM, m, in the last link's inertial frame
+  // Payload inertia about its own CoM, inertial-frame axes, kg·m² (symmetric PSD; zero = a point mass).
+  Eigen::Matrix3d payload_inertia = Eigen::Matrix3d::Zero();
 };
+
+// Link `link` with a rigid body of mass m_p > 0, CoM c_p and inertia I_p (about c_p), all in the
+// link's inertial frame, attached to it: masses add, the CoM moves to the combined centre and both
+// inertias are carried to it by the parallel-axis theorem (method.md §1.2, (1.4a)).
+Link with_payload(const Link& link, double m_p, const Eigen::Vector3d& c_p, const Eigen::Matrix3d& I_p);
 
 // The true (plant) model from the nominal one.
 ArmModel perturbed(const ArmModel& nominal, const Perturbation& p);
