@@ -2,6 +2,7 @@
 
 #include "armtune/analysis/readers/study_reader.hpp"
 #include "armtune/config/document.hpp"
+#include "armtune/optimisers/readers/ensemble_reader.hpp"
 #include "armtune/optimisers/readers/tuning_reader.hpp"
 
 namespace armtune::cli {
@@ -13,12 +14,14 @@ Loaded load_config(const ExperimentArgs& args) {
   lo.plant = args.plant;
   lo.params_file = args.params;
   lo.check_unknown = false;
-  Loaded l{load_experiment(args.config, lo), std::nullopt, std::nullopt, std::nullopt, std::nullopt};
+  Loaded l{load_experiment(args.config, lo), std::nullopt, std::nullopt, std::nullopt, std::nullopt, {}};
   ConfigNode root = l.x.doc->root();
   if (root.has("tuning")) {
     l.tuning = read_tuning(root.child("tuning"), l.x.nominal.dof());
     if (!l.x.controllers.count(l.tuning->law))
       root.child("tuning").fail("law", std::string("needs a [controllers.") + law_to_string(l.tuning->law) + "] table");
+    if (auto e = root.child("tuning").child_optional("ensemble"))
+      l.ensemble = load_ensemble(l.x, read_ensemble(*e), args);
   }
   if (root.has("study")) l.study = read_study(root.child("study"), l.x.seed);
   if (root.has("sweep_weights")) l.sweep_weights = read_sweep_weights(root.child("sweep_weights"), l.x.seed);

@@ -11,6 +11,7 @@
 #include "armtune/toolkit/experiment.hpp"
 #include "armtune/toolkit/readers/experiment_reader.hpp"
 #include "commands.hpp"
+#include "ensemble.hpp"
 
 namespace armtune::cli {
 
@@ -20,6 +21,7 @@ struct Loaded {
   std::optional<StudyConfig> study;                   // when the file has a [study] table
   std::optional<SweepWeightsConfig> sweep_weights;    // when the file has a [sweep_weights] table
   std::optional<SweepBoundaryConfig> sweep_boundary;  // when the file has a [sweep_boundary] table
+  Ensemble ensemble;                                  // [tuning.ensemble]'s members (none: x alone)
 };
 
 // `params_file`, `controller`: as LoadOptions (empty = the config's).

@@ -108,9 +108,15 @@ std::string ConfigDoc::resolve_key(const std::string& key_path) const {
   const std::string value = n->value_or(std::string());
   std::filesystem::path p(value);
   if (p.is_absolute()) return p.string();
-  const auto it = origin_.find(key_path);
   // a value set with --set is relative to the working directory
   if (overridden(key_path)) return p.lexically_normal().string();
+  // a key inside an array of tables ("a.b[1].c") takes the origin of the array, the leaf recorded
+  std::string owner = key_path;
+  auto it = origin_.find(owner);
+  while (it == origin_.end() && owner.find_last_of(".[") != std::string::npos) {
+    owner.erase(owner.find_last_of(".["));
+    it = origin_.find(owner);
+  }
   const std::string from = it != origin_.end() ? it->second : file_;
   auto dir = std::filesystem::path(from).parent_path();
   return (dir / p).lexically_normal().string();
