@@ -167,6 +167,7 @@ void register_compare(Registry& r) {
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_option("--threads", o->threads, "Schemes run in parallel (default 0: every core)");
   sub->add_flag("--plots", o->plots, "Write PNG figures: tracking, errors, torques, MAE bars (paper Figs. 5-8)");
+  add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_compare(*o); });
 }

@@ -18,10 +18,24 @@ struct SimulateOptions {
   ExperimentArgs x;
   std::string out = "out/simulate";
   bool plots = false;
+  long member = -1;  // --member K: member K of [tuning.ensemble] (-1: the config itself)
 };
 
+// The experiment `simulate` runs: the config, or member K of its ensemble (method.md §6.6; without
+// [tuning.ensemble] the config is the one member 0).
+const Experiment& chosen_experiment(const Loaded& l, const SimulateOptions& o) {
+  if (o.member < 0 && o.member != -1) throw ConfigError("--member " + std::to_string(o.member) + ": must be >= 0");
+  if (o.member == -1) return l.x;
+  const std::size_t k = static_cast<std::size_t>(o.member), size = l.ensemble.size();
+  if (k >= size)
+    throw ConfigError("--member " + std::to_string(o.member) + ": must be in [0, " + std::to_string(size - 1) + "] (" +
+                      o.x.config + " has " + std::to_string(size) + " ensemble member" + (size > 1 ? "s" : "") + ")");
+  return l.ensemble.member(k, l.x);
+}
+
 int run_simulate(const SimulateOptions& o) {
-  const Experiment x = load_config(o.x).x;
+  const Loaded l = load_config(o.x);
+  const Experiment& x = chosen_experiment(l, o);
   ClosedLoop loop = x.make_loop();
   RunOptions ro;
   ro.record = true;
@@ -36,6 +50,10 @@ int run_simulate(const SimulateOptions& o) {
 
   nlohmann::json rec = record_head("simulate", x);
   rec["params_file"] = o.x.params;
+  if (o.member >= 0) {
+    const std::size_t k = static_cast<std::size_t>(o.member);
+    rec["member"] = {{"index", k}, {"name", l.ensemble.configured() ? l.ensemble.names[k] : "config"}};
+  }
   rec["parameters"] = params_json(x.selected(), x.nominal.dof());
   rec.update(result_json(r));
   rec["wall_seconds"] = wall;
@@ -69,7 +87,11 @@ void register_simulate(Registry& r) {
   CLI::App* sub = r.app->add_subcommand("simulate", "Run the closed loop of one controller on the configured scenario");
   add_experiment_options(sub, o->x, true);
   sub->add_option("--out", o->out, "Output directory (record.json, timeseries.csv)")->capture_default_str();
-  sub->add_flag("--plots", o->plots, "Write PNG figures (gnuplot): tracking, errors, torques");
+  sub->add_flag("--plots", o->plots, "Write figures (gnuplot): tracking, errors, torques");
+  add_plot_format_option(sub);
+  sub->add_option("--member", o->member,
+                  "Run member K (0-based) of the config's [tuning.ensemble] instead of the config itself "
+                  "(without an ensemble the config is member 0)");
   r.add(sub, [o] { return run_simulate(*o); });
 }
 

@@ -41,7 +41,9 @@ int run_study(const StudyOptions& o) {
   TuningConfig base = *l.tuning;
   override_tuning(base, "", o.budget, o.threads);
 
-  const nlohmann::json settings = run_settings(l.x, base, {{"seed_base", sc.seed_base}});
+  nlohmann::json extra = {{"seed_base", sc.seed_base}};
+  if (l.ensemble.configured()) extra["ensemble"] = ensemble_settings(l.ensemble);
+  const nlohmann::json settings = run_settings(l.x, base, extra);
   const std::string fp = settings_fingerprint(settings);
   claim_output_dir(o.out, "study", settings);
 
@@ -52,6 +54,7 @@ int run_study(const StudyOptions& o) {
       j.label = name + " run " + std::to_string(r) + "/" + std::to_string(sc.runs);
       j.dir = o.out + "/runs/" + optimizer_dir_name(name) + "/" + std::to_string(r);
       j.x = &l.x;
+      j.ensemble = &l.ensemble;
       j.tuning = base;
       override_tuning(j.tuning, name, 0, 0);
       j.seed = study_run_seed(sc.seed_base, r);
@@ -139,6 +142,7 @@ void register_study(Registry& r) {
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot.png (Fig. 15) and convergence.png (Fig. 14)");
+  add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_study(*o); });
 }

@@ -260,6 +260,7 @@ void register_sweep_boundary(Registry& r) {
                                       "(default: sweep_boundary.fit.relative_loss_scale)");
   sub->add_option("--out", o->out, "Output directory (default out/sweep-<param>)");
   sub->add_flag("--plots", o->plots, "Write sweep_<param>.png (joint 1) and sweep_<param>_joints.png (gnuplot)");
+  add_plot_format_option(sub);
   r.add(sub, [o] { return run_sweep_boundary(*o); });
 }
 

@@ -62,8 +62,9 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   TuningConfig base_t = *l.tuning;
   override_tuning(base_t, sw.optimizer, o.budget, o.threads);
 
-  const nlohmann::json settings =
-      run_settings(l.x, base_t, {{"seed_base", sw.seed_base}, {"optimizer", sw.optimizer}, {"perturb", sw.perturb}});
+  nlohmann::json extra = {{"seed_base", sw.seed_base}, {"optimizer", sw.optimizer}, {"perturb", sw.perturb}};
+  if (l.ensemble.configured()) extra["ensemble"] = ensemble_settings(l.ensemble);
+  const nlohmann::json settings = run_settings(l.x, base_t, extra);
   const std::string fp = settings_fingerprint(settings);
   claim_output_dir(o.out, "sweep-weights", settings);
 
@@ -84,7 +85,8 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   std::vector<TuneJob> jobs;
   for (const WeightCase& c : cases) {
     ExperimentArgs a = o.x;
-    if (!c.weight.empty()) a.sets.push_back("cost." + c.weight + "=" + format_toml_float(c.weights[weight_index(c.weight)]));
+    if (!c.weight.empty())
+      a.sets.push_back("cost." + c.weight + "=" + format_toml_float(c.weights[weight_index(c.weight)]));
     loads.push_back(std::make_unique<Loaded>(load_config(a)));
     const Loaded& lc = *loads.back();
     for (std::size_t r = 1; r <= sw.runs; ++r) {
@@ -92,6 +94,7 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
       j.label = c.name + " run " + std::to_string(r) + "/" + std::to_string(sw.runs);
       j.dir = o.out + "/runs/" + c.name + "/" + std::to_string(r);
       j.x = &lc.x;
+      j.ensemble = &lc.ensemble;
       j.tuning = *lc.tuning;
       override_tuning(j.tuning, sw.optimizer, o.budget, o.threads);
       j.seed = study_run_seed(sw.seed_base, r);
@@ -164,6 +167,7 @@ void register_sweep_weights(Registry& r) {
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write tradeoff.png (MAE against chattering per case)");
+  add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_sweep_weights(*o); });
 }

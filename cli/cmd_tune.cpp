@@ -11,6 +11,7 @@
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
+#include "progress_log.hpp"
 #include "tune_outputs.hpp"
 
 namespace armtune::cli {
@@ -33,7 +34,8 @@ int run_tune(const TuneOptions& o) {
   TuningConfig& t = *l.tuning;
   override_tuning(t, o.optimizer, o.budget, o.threads);
   const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : l.x.seed;
-  const TuneResult res = tune(l.x, t, seed, /*progress=*/true);
+  ProgressLog live(o.out + "/progress.jsonl");
+  const TuneResult res = tune(l.x, t, seed, /*progress=*/true, "", {&l.ensemble, live.observer()});
 
   const std::string params = best_params_toml(l.x, t, res, seed);
   write_file_atomic(o.out + "/best_params.toml", params);
@@ -51,12 +53,22 @@ int run_tune(const TuneOptions& o) {
   std::printf("re-simulated: J = %.10g (%s), joint-1 steady-state MAE %.4e rad\n", res.best_run.J,
               run_status_to_string(res.best_run.status),
               res.best_run.metrics.empty() ? 0.0 : res.best_run.metrics[0].mae_ss);
+  for (std::size_t k = 0; k < res.member_runs.size(); ++k)
+    std::printf("  member %zu %-12s J = %.10g (%s)\n", k, res.member_names[k].c_str(), res.member_runs[k].J,
+                run_status_to_string(res.member_runs[k].status));
+  if (!res.member_runs.empty())
+    std::printf("ensemble of %zu members, %s of their J = %.10g\n", res.member_runs.size(),
+                aggregate_to_string(res.aggregate), res.opt.best_value);
   std::printf("early termination: %.1f %% of control ticks simulated (%ld of %ld evaluations stopped early)\n",
               100.0 * res.tick_fraction, res.truncated, res.evaluations);
   std::printf("wrote %s/best_params.toml, %s/convergence.csv, %s/record.json\n", o.out.c_str(), o.out.c_str(),
               o.out.c_str());
-  std::printf("re-run: armtune simulate --config %s --plant %s --params %s/best_params.toml\n", o.x.config.c_str(),
-              plant_kind_to_string(l.x.plant.kind), o.out.c_str());
+  if (res.member_runs.empty())
+    std::printf("re-run: armtune simulate --config %s --plant %s --params %s/best_params.toml\n", o.x.config.c_str(),
+                plant_kind_to_string(l.x.plant.kind), o.out.c_str());
+  else
+    std::printf("re-run member k: armtune simulate --config %s --params %s/best_params.toml --member k\n",
+                o.x.config.c_str(), o.out.c_str());
   if (o.plots) std::printf("figure %s\n", plot_convergence(o.out, {{t.optimizer, o.out}}).c_str());
   return 0;
 }
@@ -77,6 +89,7 @@ void register_tune(Registry& r) {
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");
+  add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_tune(*o); });
 }

@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   CLI::App app{"armtune: simulate, tune and analyse sliding-mode controllers of robot arms"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("armtune ") + armtune::kVersion);
+  // a bad option is one line like a bad config value (the house rule), without CLI11's help hint
+  app.failure_message([](const CLI::App*, const CLI::Error& e) { return std::string("armtune: ") + e.what() + "\n"; });
   Registry reg{&app, {}};
   register_dynamics(reg);
   register_export_mjcf(reg);

@@ -1,34 +1,79 @@
 #include "plots.hpp"
 
+#include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "armtune/config/enum_names.hpp"
+#include "armtune/config/format.hpp"
 #include "armtune/toolkit/run_record.hpp"
 
 namespace armtune::cli {
 
 namespace fs = std::filesystem;
 
-void run_gnuplot(const std::string& script_path, const std::string& script, const std::string& png_path) {
-  const std::string tmp_png = png_path + ".tmp.png";
-  std::string text = "set terminal pngcairo enhanced font 'Sans,9' size 1400,1000\nset output '" + tmp_png + "'\n" + script +
-                     "\nunset output\n";
+namespace {
+constexpr EnumName<PlotFormat> kPlotFormats[] = {
+    {PlotFormat::png, "png"}, {PlotFormat::svg, "svg"}, {PlotFormat::pdf, "pdf"}};
+PlotFormat g_plot_format = PlotFormat::png;  // set once per process by --plot-format
+
+// The gnuplot terminal of format f on `c`. pdfcairo measures in inches and sets fonts in points
+// (1/72 in), so the PNG's pixel canvas becomes (w/72) x (h/72) in.
+std::string terminal_line(PlotFormat f, const Canvas& c) {
+  const std::string mode = c.enhanced ? "enhanced" : "noenhanced";
+  const std::string px = std::to_string(c.width) + "," + std::to_string(c.height);
+  switch (f) {
+    case PlotFormat::svg:
+      return "set terminal svg " + mode + " font '" + c.font + "' size " + px + " background rgb 'white'\n";
+    case PlotFormat::pdf: {
+      char inches[64];
+      std::snprintf(inches, sizeof(inches), "%.2fin,%.2fin", c.width / 72.0, c.height / 72.0);
+      return "set terminal pdfcairo " + mode + " font '" + c.font + "' size " + inches + "\n";
+    }
+    case PlotFormat::png:
+      break;
+  }
+  return "set terminal pngcairo " + mode + " font '" + c.font + "' size " + px + "\n";
+}
+}  // namespace
+
+const char* plot_format_to_string(PlotFormat f) { return enum_to_string(kPlotFormats, f); }
+bool string_to_plot_format(const std::string& name, PlotFormat* f) { return string_to_enum(kPlotFormats, name, f); }
+std::vector<std::string> plot_format_names() { return enum_names(kPlotFormats); }
+PlotFormat plot_format() { return g_plot_format; }
+void set_plot_format(PlotFormat f) { g_plot_format = f; }
+
+void add_plot_format_option(CLI::App* sub) {
+  sub->add_option_function<std::string>(
+         "--plot-format", [](const std::string& name) { string_to_plot_format(name, &g_plot_format); },
+         "Figure format: " + join(plot_format_names(), " | ") + " (default: png)")
+      ->check(CLI::IsMember(plot_format_names()))
+      ->type_name("FORMAT");
+}
+
+std::string run_gnuplot(const std::string& script_path, const std::string& script, const std::string& figure_path,
+                        const Canvas& canvas) {
+  const std::string ext = plot_format_to_string(g_plot_format);
+  const std::string out = fs::path(figure_path).replace_extension(ext).string();
+  const std::string tmp = out + ".tmp." + ext;
+  std::string text = terminal_line(g_plot_format, canvas) + "set output '" + tmp + "'\n" + script + "\nunset output\n";
   write_file_atomic(script_path, text);
   const std::string cmd = "gnuplot '" + script_path + "' 2>'" + script_path + ".log'";
   const int rc = std::system(cmd.c_str());
-  if (rc != 0 || !fs::exists(tmp_png)) {
+  if (rc != 0 || !fs::exists(tmp)) {
     std::error_code ec;
-    fs::remove(tmp_png, ec);
+    fs::remove(tmp, ec);
     throw std::runtime_error("gnuplot failed on " + script_path + " (see " + script_path + ".log)");
   }
-  fs::rename(tmp_png, png_path);
+  fs::rename(tmp, out);
   std::error_code ec;
   if (fs::file_size(script_path + ".log", ec) == 0) fs::remove(script_path + ".log", ec);
+  return out;
 }
 
 namespace {
@@ -97,8 +142,8 @@ std::string joint_figure(const std::vector<SchemeRun>& runs, int n, int kind, co
       const double m = max_abs_after(runs, column(kind, i, n), std::min(1.0, 0.1 * horizon));
       if (m > 0) os << "set yrange [" << -1.3 * m << ":" << 1.3 * m << "]\n";
     }
-    os << "set tics font ',8'\nset xlabel 't [s]'\nset ylabel '" << ylabel << " joint "
-       << (i + 1) << "'\nset key bottom left\n";
+    os << "set tics font ',8'\nset xlabel 't [s]'\nset ylabel '" << ylabel << " joint " << (i + 1)
+       << "'\nset key bottom left\n";
     os << "plot ";
     bool first = true;
     if (with_ref) {
@@ -140,8 +185,8 @@ std::string joint_figure(const std::vector<SchemeRun>& runs, int n, int kind, co
         first = false;
       }
       for (std::size_t k = 0; k < runs.size(); ++k) {
-        os << (first ? "" : ", ") << "'" << runs[k].dir << "/timeseries.csv' every ::1 using 1:"
-           << column(kind, i, n) << " with lines lw 1.2 lc rgb '" << kColours[k % 6] << "' notitle";
+        os << (first ? "" : ", ") << "'" << runs[k].dir << "/timeseries.csv' every ::1 using 1:" << column(kind, i, n)
+           << " with lines lw 1.2 lc rgb '" << kColours[k % 6] << "' notitle";
         first = false;
       }
       os << "\nunset object 1\nset format y '% h'\nset ytics autofreq\n";
@@ -170,8 +215,8 @@ std::vector<std::string> plot_runs(const std::string& out_dir, const std::vector
                       {"torques", 4, "tau [N m]", "Control torques (inset: around the impact)", false}};
   for (const Fig& f : figs) {
     const std::string base = out_dir + "/" + prefix + f.name;
-    run_gnuplot(base + ".gp", joint_figure(runs, n, f.kind, f.ylabel, f.title, horizon, lo, hi, f.ref), base + ".png");
-    files.push_back(base + ".png");
+    files.push_back(run_gnuplot(base + ".gp", joint_figure(runs, n, f.kind, f.ylabel, f.title, horizon, lo, hi, f.ref),
+                                base + ".png"));
   }
   return files;
 }
@@ -226,8 +271,7 @@ std::string plot_mae_bars(const std::string& out_dir, const std::string& prefix)
      << "set key top left\nset title 'Steady-state MAE per joint and scheme (log scale)'\n"
      << "plot for [k=2:" << schemes.size() + 1 << "] $data using k:xtic(1) title columnheader(k) lc rgb word('"
      << "#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e #8c564b', k-1)\n";
-  run_gnuplot(base + ".gp", os.str(), base + ".png");
-  return base + ".png";
+  return run_gnuplot(base + ".gp", os.str(), base + ".png");
 }
 
 }  // namespace armtune::cli

@@ -10,6 +10,7 @@
 
 #include "armtune/toolkit/run_record.hpp"
 #include "field_json.hpp"
+#include "progress_log.hpp"
 #include "tune_outputs.hpp"
 
 namespace armtune::cli {
@@ -145,7 +146,9 @@ void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
     const TuneJob& j = *pending[k];
     std::fprintf(stderr, "%s: %s, seed %llu (%zu of %zu to do)\n", what.c_str(), j.label.c_str(),
                  static_cast<unsigned long long>(j.seed), k + 1, pending.size());
-    const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, what + " " + j.label);
+    ProgressLog live(j.dir + "/progress.jsonl");
+    const TuneResult r =
+        tune(*j.x, j.tuning, j.seed, /*progress=*/true, what + " " + j.label, {j.ensemble, live.observer()});
     write_file_atomic(j.dir + "/convergence.csv", convergence_csv(r.opt.log));
     write_file_atomic(j.dir + "/best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
     nlohmann::json rec = tune_record(*j.x, j.tuning, r, j.seed);

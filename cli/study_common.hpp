@@ -5,16 +5,16 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "armtune/analysis/study_summary.hpp"
 #include "armtune/config/config.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
+#include "ensemble.hpp"
 
 namespace armtune::cli {
 
@@ -37,22 +37,23 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
 
 // One tuning run of a study: where it goes and what it runs.
 struct TuneJob {
-  std::string label;         // progress label, e.g. "aspso run 3/5"
-  std::string dir;           // run directory (record.json, convergence.csv, best_params.toml)
+  std::string label;  // progress label, e.g. "aspso run 3/5"
+  std::string dir;    // run directory (record.json, convergence.csv, best_params.toml)
   const Experiment* x = nullptr;
-  TuningConfig tuning;       // optimiser and budget already chosen
+  const Ensemble* ensemble = nullptr;  // [tuning.ensemble]'s members, or null: x alone
+  TuningConfig tuning;                 // optimiser and budget already chosen
   std::uint64_t seed = 0;
-  std::string command;       // "study" | "sweep-weights", stored in the record
-  nlohmann::json extra;      // stored under record["study"] (must hold "fingerprint")
+  std::string command;   // "study" | "sweep-weights", stored in the record
+  nlohmann::json extra;  // stored under record["study"] (must hold "fingerprint")
 };
 
 // True when dir/record.json exists.
 bool run_finished(const std::string& dir);
 
 // Runs the unfinished jobs in order (a finished one is skipped; "skipping N finished runs" on
-// stderr), writing each run's convergence.csv and best_params.toml, then record.json, as soon as
-// it ends. Progress on stderr: the running job, its best J, runs done and an ETA over all the
-// runs still to do. Throws ConfigError (exit 2) if a finished run's record carries another
+// stderr), writing each run's progress.jsonl while it runs (progress_log.hpp), its convergence.csv
+// and best_params.toml, then record.json, as soon as it ends. Progress on stderr: the running job, its best J, runs
+// done and an ETA over all the runs still to do. Throws ConfigError (exit 2) if a finished run's record carries another
 // fingerprint than its job.
 void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what);
 

@@ -36,8 +36,7 @@ void band_block(std::ostringstream& os, const std::string& name, const Band& b) 
 // finer mantissas when the range is too narrow for three of those (gnuplot's own log tics are
 // whole decades, so a range within one decade would get none), thinned to at most 8.
 std::string log_tics(const char* axis, double lo, double hi) {
-  const std::vector<std::vector<double>> mantissas = {
-      {1, 2, 5}, {1, 1.5, 2, 3, 4, 5, 6, 7, 8, 9}, {}};
+  const std::vector<std::vector<double>> mantissas = {{1, 2, 5}, {1, 1.5, 2, 3, 4, 5, 6, 7, 8, 9}, {}};
   std::vector<double> ticks;
   for (const std::vector<double>& set : mantissas) {
     std::vector<double> m = set;
@@ -53,8 +52,7 @@ std::string log_tics(const char* axis, double lo, double hi) {
   }
   const std::size_t step = (ticks.size() + 7) / 8;
   std::string s = std::string("set ") + axis + "tics (";
-  for (std::size_t k = 0; k < ticks.size(); k += std::max<std::size_t>(step, 1))
-    s += (k ? ", " : "") + num(ticks[k]);
+  for (std::size_t k = 0; k < ticks.size(); k += std::max<std::size_t>(step, 1)) s += (k ? ", " : "") + num(ticks[k]);
   return s + ")\n";
 }
 
@@ -63,7 +61,6 @@ std::string log_tics(const char* axis, double lo, double hi) {
 std::string plot_study_boxplot(const std::string& out_dir, const std::vector<StudySeries>& series,
                                const std::string& subtitle) {
   std::ostringstream os;
-  os << "set terminal pngcairo noenhanced font 'Sans,12' size 1100,700\n";
   double lo = INFINITY, hi = -INFINITY;
   for (std::size_t k = 0; k < series.size(); ++k) {
     os << "$c" << k << " << EOD\n";
@@ -82,8 +79,7 @@ std::string plot_study_boxplot(const std::string& out_dir, const std::vector<Stu
      << "set ylabel 'best cost J (lower is better)'\nset grid ytics lc rgb '#dddddd'\nset key off\n"
      << "set style fill solid 0.25 border -1\nset style boxplot nooutliers\nset boxwidth 0.5\n"
      << "set xrange [0.4:" << series.size() + 0.6 << "]\nset xtics (";
-  for (std::size_t k = 0; k < series.size(); ++k)
-    os << (k ? ", " : "") << quoted(series[k].optimizer) << " " << k + 1;
+  for (std::size_t k = 0; k < series.size(); ++k) os << (k ? ", " : "") << quoted(series[k].optimizer) << " " << k + 1;
   os << ")\n";
   if (lo > 0 && hi / lo > 10.0) os << "set logscale y\n" << log_tics("y", lo, hi) << "set format y '%g'\n";
   os << "plot ";
@@ -92,14 +88,12 @@ std::string plot_study_boxplot(const std::string& out_dir, const std::vector<Stu
        << "' lw 1.5, $c" << k << " using 1:2 with points pt 7 ps 0.9 lc rgb '" << colour(k) << "'";
   os << "\n";
   const std::string base = out_dir + "/boxplot";
-  run_gnuplot(base + ".gp", os.str(), base + ".png");
-  return base + ".png";
+  return run_gnuplot(base + ".gp", os.str(), base + ".png", Canvas{1100, 700, "Sans,12", false});
 }
 
 std::string plot_study_convergence(const std::string& out_dir, const std::vector<StudySeries>& series,
                                    const std::string& subtitle) {
   std::ostringstream os;
-  os << "set terminal pngcairo noenhanced font 'Sans,12' size 1600,650\n";
   // y range from the bands (log autoscale would round out to whole decades)
   double lo = INFINITY, hi = -INFINITY;
   for (const StudySeries& s : series)
@@ -113,8 +107,8 @@ std::string plot_study_convergence(const std::string& out_dir, const std::vector
     band_block(os, "i" + std::to_string(k), series[k].by_iteration);
     band_block(os, "e" + std::to_string(k), series[k].by_evaluations);
   }
-  os << "set multiplot layout 1,2 title " << quoted("Convergence: median best cost so far, band q1–q3 over runs (" +
-                                                     subtitle + ")")
+  os << "set multiplot layout 1,2 title "
+     << quoted("Convergence: median best cost so far, band q1–q3 over runs (" + subtitle + ")")
      << "\nset grid lc rgb '#dddddd'\nset key top right\nset ylabel 'best cost J'\nset autoscale xfix\n"
      << "set style fill transparent solid 0.18 noborder\n";
   if (log_y)
@@ -133,14 +127,13 @@ std::string plot_study_convergence(const std::string& out_dir, const std::vector
   }
   os << "unset multiplot\n";
   const std::string base = out_dir + "/convergence";
-  run_gnuplot(base + ".gp", os.str(), base + ".png");
-  return base + ".png";
+  return run_gnuplot(base + ".gp", os.str(), base + ".png", Canvas{1600, 650, "Sans,12", false});
 }
 
 std::string plot_weight_tradeoff(const std::string& out_dir, const std::vector<WeightRow>& rows,
                                  const std::string& subtitle) {
   std::ostringstream os;
-  os << "set terminal pngcairo noenhanced font 'Sans,12' size 1000,700\n$t << EOD\n";
+  os << "$t << EOD\n";
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
   // Cases that found (nearly) the same parameters sit on one point (0.1 %): draw it once, with
   // every name.
@@ -150,7 +143,8 @@ std::string plot_weight_tradeoff(const std::string& out_dir, const std::vector<W
     first[k] = k;
     for (std::size_t i = 0; i < k; ++i)
       if (first[i] == i && std::fabs(rows[i].mae1_mean - rows[k].mae1_mean) <= 1e-3 * std::fabs(rows[k].mae1_mean) &&
-          std::fabs(rows[i].chatter_max_mean - rows[k].chatter_max_mean) <= 1e-3 * std::fabs(rows[k].chatter_max_mean)) {
+          std::fabs(rows[i].chatter_max_mean - rows[k].chatter_max_mean) <=
+              1e-3 * std::fabs(rows[k].chatter_max_mean)) {
         first[k] = i;
         break;
       }
@@ -203,14 +197,12 @@ std::string plot_weight_tradeoff(const std::string& out_dir, const std::vector<W
            << " " << num(rows[k].chatter_max_mean - b->chatter_max_mean) << "\n";
     os << "EOD\n";
   }
-  os
-     << "set palette defined (0 '#000000', 1 '#1f77b4', 2 '#d62728', 3 '#2ca02c', 4 '#9467bd')\n"
+  os << "set palette defined (0 '#000000', 1 '#1f77b4', 2 '#d62728', 3 '#2ca02c', 4 '#9467bd')\n"
      << "set cbrange [0:4]\nunset colorbox\n"
      << "plot " << (arrows ? "$a using 1:2:3:4 with vectors head filled size screen 0.012,20 lc rgb '#aaaaaa', " : "")
      << "$t using 1:2:4 with points pt 7 ps 2 lc palette, $t using 1:2:3 with labels offset 1.2,0.8 left\n";
   const std::string base = out_dir + "/tradeoff";
-  run_gnuplot(base + ".gp", os.str(), base + ".png");
-  return base + ".png";
+  return run_gnuplot(base + ".gp", os.str(), base + ".png", Canvas{1000, 700, "Sans,12", false});
 }
 
 }  // namespace armtune::cli

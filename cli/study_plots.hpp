@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "armtune/analysis/study_summary.hpp"
+#include "plots.hpp"
 
 namespace armtune::cli {
 

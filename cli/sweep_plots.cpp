@@ -138,17 +138,14 @@ std::vector<std::string> plot_sweep(const std::string& out, const BoundarySweep&
   std::vector<std::string> files;
   {
     std::ostringstream os;
-    os << "set terminal pngcairo enhanced font 'Sans,11' size 1100,750\n"
-       << joint_data(sw, fits, 0)
+    os << joint_data(sw, fits, 0)
        << joint_panel(sw, fits, 0, true,
                       "Joint 1: steady-state MAE and chattering vs the " + what + " (" + model + " fits, 95 % bands)");
     const std::string base = out + "/sweep_" + sw.param;
-    run_gnuplot(base + ".gp", os.str(), base + ".png");
-    files.push_back(base + ".png");
+    files.push_back(run_gnuplot(base + ".gp", os.str(), base + ".png", Canvas{1100, 750, "Sans,11", true}));
   }
   {
     std::ostringstream os;
-    os << "set terminal pngcairo enhanced font 'Sans,9' size 1500,900\n";
     for (int j = 0; j < n; ++j) os << joint_data(sw, fits, j);
     const int cols = n > 3 ? 3 : n, rows = (n + cols - 1) / cols;
     os << "set multiplot layout " << rows << "," << cols << " title 'Steady-state MAE (blue circles, left axis) and "
@@ -157,8 +154,7 @@ std::vector<std::string> plot_sweep(const std::string& out, const BoundarySweep&
     for (int j = 0; j < n; ++j) os << joint_panel(sw, fits, j, false, grid_title(fits, j));
     os << "unset multiplot\n";
     const std::string base = out + "/sweep_" + sw.param + "_joints";
-    run_gnuplot(base + ".gp", os.str(), base + ".png");
-    files.push_back(base + ".png");
+    files.push_back(run_gnuplot(base + ".gp", os.str(), base + ".png", Canvas{1500, 900, "Sans,9", true}));
   }
   return files;
 }

@@ -34,11 +34,30 @@ nlohmann::json settings_json(const TuningConfig& t) {
 }
 }  // namespace
 
+nlohmann::json ensemble_json(const TuneResult& r) {
+  nlohmann::json members = nlohmann::json::array();
+  std::vector<double> J;
+  for (std::size_t k = 0; k < r.member_runs.size(); ++k) {
+    const RunResult& m = r.member_runs[k];
+    members.push_back({{"index", k},
+                       {"name", r.member_names.at(k)},
+                       {"J", m.J},
+                       {"status", run_status_to_string(m.status)},
+                       {"reason", m.reason}});
+    J.push_back(m.J);
+  }
+  return {
+      {"aggregate", aggregate_to_string(r.aggregate)}, {"J", aggregate_costs(J, r.aggregate)}, {"members", members}};
+}
+
 TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, bool progress,
-                const std::string& progress_label) {
+                const std::string& progress_label, const TuneHooks& hooks) {
   TuneResult res;
   res.threads = resolve_threads(t.threads);
-  TuningCost cost(x, t.space, res.threads);
+  const bool ensemble = hooks.ensemble && hooks.ensemble->configured();
+  // without an ensemble this is the single-scenario cost, identical to TuningCost(x, space, threads)
+  TuningCost cost(x, ensemble ? hooks.ensemble->experiments(x) : std::vector<const Experiment*>{&x},
+                  ensemble ? hooks.ensemble->aggregate : EnsembleAggregate::mean, t.space, res.threads);
   OptimizerSettings settings = t.settings;
   settings.aspso.threads = res.threads;
   settings.pso.threads = res.threads;
@@ -46,9 +65,9 @@ TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, 
   const std::string label = progress_label.empty() ? "tune " + t.optimizer : progress_label;
   Progress p(label + " (" + std::to_string(t.space.dimension()) + "-D, budget " +
              std::to_string(t.stop.max_evaluations) + ", " + std::to_string(res.threads) + " threads)");
-  IterationCallback cb;
+  IterationCallback line;
   if (progress) {
-    cb = [&](const IterationRecord& r) {
+    line = [&](const IterationRecord& r) {
       const double f = static_cast<double>(r.evaluations) / static_cast<double>(t.stop.max_evaluations);
       const double el = p.elapsed();
       std::fprintf(
@@ -57,12 +76,23 @@ TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, 
           f > 0 ? el * (1 - f) / f : 0.0);
     };
   }
+  const IterationCallback cb = [&](const IterationRecord& r) {
+    if (line) line(r);
+    if (hooks.observer) hooks.observer(r);
+  };
   res.opt = opt->minimize(cost, t.stop, seed, cb);
   res.evaluations = cost.evaluations();
   res.truncated = cost.truncated();
   res.diverged = cost.diverged();
   res.tick_fraction = cost.ticks_full() > 0 ? static_cast<double>(cost.ticks_simulated()) / cost.ticks_full() : 1.0;
-  res.best_run = cost.evaluate_detailed(res.opt.best_x.data());
+  if (ensemble) {
+    res.member_runs = cost.evaluate_members(res.opt.best_x.data());
+    res.member_names = hooks.ensemble->names;
+    res.aggregate = hooks.ensemble->aggregate;
+    res.best_run = res.member_runs.front();
+  } else {
+    res.best_run = cost.evaluate_detailed(res.opt.best_x.data());
+  }
   if (progress) p.done("best J " + std::to_string(res.opt.best_value));
   return res;
 }
@@ -78,6 +108,14 @@ std::string best_params_toml(const Experiment& x, const TuningConfig& t, const T
   os << "\n[meta]\noptimizer = \"" << t.optimizer << "\"\nseed = " << seed
      << "\nbest_J = " << toml_float(r.opt.best_value) << "\nevaluations = " << r.opt.evaluations << "\nconfig = \""
      << x.config_path << "\"\nplant = \"" << plant_kind_to_string(x.plant.kind) << "\"\n";
+  if (!r.member_runs.empty()) {
+    // the tuned J is the ensemble's: `simulate --member k` re-runs member k (method.md §6.6)
+    os << "aggregate = \"" << aggregate_to_string(r.aggregate) << "\"\nmembers = [";
+    for (std::size_t k = 0; k < r.member_names.size(); ++k) os << (k ? ", " : "") << "\"" << r.member_names[k] << "\"";
+    os << "]\nmember_J = [";
+    for (std::size_t k = 0; k < r.member_runs.size(); ++k) os << (k ? ", " : "") << toml_float(r.member_runs[k].J);
+    os << "]\n";
+  }
   return os.str();
 }
 
@@ -112,6 +150,7 @@ nlohmann::json tune_record(const Experiment& x, const TuningConfig& t, const Tun
                               {"evaluations_stopped_early", r.truncated},
                               {"evaluations_diverged", r.diverged}};
   rec["best_run"] = result_json(r.best_run);
+  if (!r.member_runs.empty()) rec["ensemble"] = ensemble_json(r);
   return rec;
 }
 
@@ -127,8 +166,7 @@ std::string plot_convergence(const std::string& out_dir, const std::vector<Schem
        << "' title '" << runs[k].label << "'";
   os << "\n";
   const std::string base = out_dir + "/convergence";
-  run_gnuplot(base + ".gp", os.str(), base + ".png");
-  return base + ".png";
+  return run_gnuplot(base + ".gp", os.str(), base + ".png");
 }
 
 }  // namespace armtune::cli

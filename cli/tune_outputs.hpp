@@ -1,35 +1,51 @@
 // One tuning run and its outputs, shared by `tune`, `study` and `sweep-weights`.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "armtune/optimisers/optimizer.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/closed_loop.hpp"
 #include "armtune/toolkit/experiment.hpp"
+#include "ensemble.hpp"
 #include "plots.hpp"
 
 namespace armtune::cli {
 
 struct TuneResult {
   OptimizationResult opt;
-  RunResult best_run;         // the best θ re-simulated with signals and metrics
+  RunResult best_run;  // the best θ re-simulated with signals and metrics (member 0 of an ensemble)
+  // With [tuning.ensemble]: every member's re-simulated run at the best θ, their names and how they
+  // combine (aggregate_costs of their J is opt.best_value, bit for bit). Empty without an ensemble.
+  std::vector<RunResult> member_runs;
+  std::vector<std::string> member_names;
+  EnsembleAggregate aggregate = EnsembleAggregate::mean;
   double tick_fraction = 1.0;  // simulated / full control ticks (early-termination saving)
   long evaluations = 0, truncated = 0, diverged = 0;
   std::size_t threads = 1;
 };
 
+// What a tuning run takes besides the experiment and its [tuning]: the ensemble whose aggregate J
+// is tuned (null or unconfigured: the experiment's scenario alone) and an observer called after
+// each iteration's record (e.g. a ProgressLog writing progress.jsonl), after the progress line.
+struct TuneHooks {
+  const Ensemble* ensemble = nullptr;
+  IterationCallback observer;
+};
+
 // Runs t.optimizer on the experiment's cost from `seed`; progress lines on stderr when asked.
 TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, bool progress,
-                const std::string& progress_label = "");
+                const std::string& progress_label = "", const TuneHooks& hooks = {});
 
 // best_params.toml: `law`, every parameter of the law (round-trip precision) and [meta].
 std::string best_params_toml(const Experiment& x, const TuningConfig& t, const TuneResult& r, std::uint64_t seed);
 // convergence.csv: iteration,evaluations,best,mean,diversity,state,w,c1,c2,mutated,wall_seconds
 std::string convergence_csv(const std::vector<IterationRecord>& log);
+// The record's "ensemble" block: {aggregate, J (the aggregate of the members' J), members: [{index,
+// name, J, status, reason}]} of r.member_runs.
+nlohmann::json ensemble_json(const TuneResult& r);
 // record.json of a tuning run: config, seed, optimizer settings, best θ by name, J, metrics …
 nlohmann::json tune_record(const Experiment& x, const TuningConfig& t, const TuneResult& r, std::uint64_t seed);
 
