@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "load.hpp"
 #include "study_common.hpp"
+#include "plots.hpp"
 #include "study_plots.hpp"
 
 namespace armtune::cli {
@@ -82,6 +83,7 @@ BenchmarkPlan make_plan(const BenchmarkOptions& o) {
                             {{"seed_base", p.b.seed_base},
                              {"optimizer", p.b.optimizer},
                              {"validation", scenarios_settings(p.scenarios.begin()->second, p.b)}});
+  if (p.base.ensemble.configured()) p.settings["ensemble"] = ensemble_settings(p.base.ensemble);
   p.settings["config"].erase("controller");
   p.settings["config"]["tuning"].erase("law");
   p.fingerprint = settings_fingerprint(p.settings);
@@ -102,6 +104,7 @@ std::vector<TuneJob> benchmark_jobs(const BenchmarkOptions& o, const BenchmarkPl
       j.label = law + " run " + std::to_string(r) + "/" + std::to_string(p.b.runs);
       j.dir = run_dir(o.out, law, r);
       j.x = &l.x;
+      j.ensemble = &l.ensemble;  // robust tuning when the config has [tuning.ensemble]
       j.tuning = *l.tuning;
       override_tuning(j.tuning, p.b.optimizer, o.budget, o.threads);
       j.seed = study_run_seed(p.b.seed_base, r);
@@ -228,6 +231,7 @@ void register_benchmark(Registry& r) {
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot_<scenario>.png: J per run and law, one figure per scenario");
+  add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
   r.add(sub, [o, sub] {
     o->laws_given = sub->count("--laws") > 0;

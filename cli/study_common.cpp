@@ -10,6 +10,7 @@
 
 #include "armtune/toolkit/run_record.hpp"
 #include "field_json.hpp"
+#include "progress_log.hpp"
 
 namespace armtune::cli {
 
@@ -122,7 +123,8 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
 bool run_finished(const std::string& dir) { return fs::exists(dir + "/record.json"); }
 
 TuneResult run_one_job(const TuneJob& j, const std::string& progress_label) {
-  const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, progress_label);
+  ProgressLog live(j.dir + "/progress.jsonl");
+  const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, progress_label, {j.ensemble, live.observer()});
   write_file_atomic(j.dir + "/convergence.csv", convergence_csv(r.opt.log));
   write_file_atomic(j.dir + "/best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
   if (j.after_tune) j.after_tune(j, r);

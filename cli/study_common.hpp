@@ -16,6 +16,7 @@
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
 #include "tune_outputs.hpp"
+#include "ensemble.hpp"
 
 namespace armtune::cli {
 
@@ -49,6 +50,7 @@ struct TuneJob {
   // record.json (so what it writes into `dir` is part of the finished run), e.g. the benchmark's
   // re-simulation on the validation scenarios. Empty: nothing.
   std::function<void(const TuneJob&, const TuneResult&)> after_tune;
+  const Ensemble* ensemble = nullptr;  // [tuning.ensemble]'s members, or null: x alone
 };
 
 // True when dir/record.json exists.
@@ -61,9 +63,9 @@ bool run_finished(const std::string& dir);
 TuneResult run_one_job(const TuneJob& job, const std::string& progress_label);
 
 // Runs the unfinished jobs in order (a finished one is skipped; "skipping N finished runs" on
-// stderr), writing each run's convergence.csv and best_params.toml, then record.json, as soon as
-// it ends. Progress on stderr: the running job, its best J, runs done and an ETA over all the
-// runs still to do. Throws ConfigError (exit 2) if a finished run's record carries another
+// stderr), writing each run's progress.jsonl while it runs (progress_log.hpp), its convergence.csv
+// and best_params.toml, then record.json, as soon as it ends. Progress on stderr: the running job, its best J, runs
+// done and an ETA over all the runs still to do. Throws ConfigError (exit 2) if a finished run's record carries another
 // fingerprint than its job.
 void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what);
 
