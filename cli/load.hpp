@@ -11,6 +11,7 @@
 #include "armtune/toolkit/experiment.hpp"
 #include "armtune/toolkit/readers/experiment_reader.hpp"
 #include "commands.hpp"
+#include "ensemble.hpp"
 
 namespace armtune::cli {
 
@@ -21,6 +22,7 @@ struct Loaded {
   std::optional<SweepWeightsConfig> sweep_weights;    // when the file has a [sweep_weights] table
   std::optional<SweepBoundaryConfig> sweep_boundary;  // when the file has a [sweep_boundary] table
   std::optional<BenchmarkConfig> benchmark;           // when the file has a [benchmark] table
+  Ensemble ensemble;                                  // [tuning.ensemble]'s members (none: x alone)
 };
 
 // `params_file`, `controller`: as LoadOptions (empty = the config's).

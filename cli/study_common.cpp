@@ -10,6 +10,7 @@
 
 #include "armtune/toolkit/run_record.hpp"
 #include "field_json.hpp"
+#include "progress_log.hpp"
 
 namespace armtune::cli {
 
@@ -132,7 +133,8 @@ OutputFolder open_study_folder(const std::string& dir, const std::string& comman
 }
 
 TuneResult run_one_job(const TuneJob& j, Unit& unit, const std::string& progress_label) {
-  const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, progress_label);
+  ProgressLog live(j.dir + "/progress.jsonl");
+  const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, progress_label, {j.ensemble, live.observer()});
   unit.stage("convergence.csv", convergence_csv(r.opt.log));
   unit.stage("best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
   if (j.after_tune) {

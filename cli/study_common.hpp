@@ -17,6 +17,7 @@
 #include "armtune/toolkit/experiment.hpp"
 #include "output_folder.hpp"
 #include "tune_outputs.hpp"
+#include "ensemble.hpp"
 
 namespace armtune::cli {
 
@@ -50,6 +51,7 @@ struct TuneJob {
   // record.json (so what it writes into `dir` is part of the finished run), e.g. the benchmark's
   // re-simulation on the validation scenarios. Empty: nothing.
   std::function<void(const TuneJob&, const TuneResult&)> after_tune;
+  const Ensemble* ensemble = nullptr;  // [tuning.ensemble]'s members, or null: x alone
 };
 
 // True when dir/record.json exists.
@@ -64,8 +66,8 @@ TuneResult run_one_job(const TuneJob& job, Unit& unit, const std::string& progre
 
 // Runs the unfinished jobs of `folder` in order (a finished one is skipped; "skipping N finished
 // runs" on stderr; one whose job lock another process holds — a shard — is left to it), each a
-// unit of the folder committed as soon as it ends: convergence.csv, best_params.toml, then
-// record.json. Progress on stderr: the running job, its best J, runs done and an ETA over all the
+// unit of the folder committed as soon as it ends (progress.jsonl written live while it runs,
+// progress_log.hpp): convergence.csv, best_params.toml, then record.json. Progress on stderr: the running job, its best J, runs done and an ETA over all the
 // runs still to do. Throws ConfigError (exit 2) if a finished run's record carries another
 // fingerprint than its job.
 void run_jobs(const OutputFolder& folder, const std::vector<TuneJob>& jobs, const std::string& what);
