@@ -31,6 +31,7 @@ find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(xsimd 8 REQUIRED)  # header-only SIMD library of the lane kernels (plants/src/lanes)
 
 add_library(armtune_warnings INTERFACE)
 target_compile_options(armtune_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -56,8 +57,25 @@ function(armtune_add_module folder)
   install(DIRECTORY ${folder}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
+# Lane kernels (method.md §4): every source under */src/lanes is compiled without floating-point
+# contraction (no fused multiply-add), and the per-target translation units *_avx2.cpp and
+# *_avx512.cpp with their target's instruction sets; the target is chosen at run time
+# (plants/include/armtune/plants/lanes/simd_target.hpp). Same bits on every target.
+file(GLOB_RECURSE armtune_lane_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/src/lanes/*.cpp)
+foreach(src ${armtune_lane_srcs})
+  set(opts -ffp-contract=off)
+  if(src MATCHES "_avx2\\.cpp$")
+    list(APPEND opts -mavx2)
+  elseif(src MATCHES "_avx512\\.cpp$")
+    list(APPEND opts -mavx512f -mavx512cd -mavx512dq -mavx512bw -Wno-maybe-uninitialized)  # GCC 12: false positives inside the AVX-512 intrinsics
+  endif()
+  set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS "${opts}")
+endforeach()
+
 # Dependencies point one way: plants <- toolkit <- optimisers <- analysis <- cli.
 armtune_add_module(plants Eigen3::Eigen tomlplusplus::tomlplusplus PkgConfig::ODE Threads::Threads)
+# Debian's xsimd target names a non-existent link library (xtl): use its include directory only.
+target_include_directories(armtune_plants SYSTEM PRIVATE ${xsimd_INCLUDE_DIRS})
 armtune_add_module(toolkit armtune_plants nlohmann_json::nlohmann_json)
 armtune_add_module(optimisers armtune_toolkit NLopt::nlopt Threads::Threads)
 armtune_add_module(analysis armtune_optimisers Ceres::ceres)

@@ -1,0 +1,51 @@
+// The analytic plant of plant.hpp / analytic_plant.hpp for one vector of lanes (method.md §1):
+// M(q) ddq + C dq + G = tau − F(dq) − tau_d(t) of the TRUE arm, integrated with ode3 or RK4 at the
+// step h, every stage evaluating the loads at its own time. Each lane has its own state and its
+// own clock (lanes may start at different ticks), so the disturbance and the impacts are
+// evaluated per lane. The operations follow analytic_plant.cpp and loads.cpp in order.
+#pragma once
+
+#include <vector>
+
+#include "armtune/plants/arm_model.hpp"
+#include "armtune/plants/lanes/lane_arm.hpp"
+#include "armtune/plants/lanes/lane_dynamics.hpp"
+#include "armtune/plants/plant.hpp"
+
+namespace armtune::lanes {
+
+// The lane-invariant plant: true arm, loads, integrator, step and control period.
+class LanePlantModel {
+ public:
+  // Validates like AnalyticPlant and external_torque (sizes, ε > 0, vs > 0, durations >= 0)
+  // and that control_period is a whole multiple of settings.step; throws std::invalid_argument.
+  LanePlantModel(const ArmModel& true_model, const PlantLoads& loads, const PlantSettings& settings,
+                 double control_period);
+  LanePlantView view() const;
+  int dof() const { return arm_.n; }
+
+ private:
+  LaneArm arm_;
+  bool friction_, stribeck_, rk4_;
+  std::vector<double> coulomb_, viscous_, static_, amplitude_, omega_, phase_;
+  double smoothing_, stribeck_velocity_;
+  std::vector<double> impact_time_, impact_duration_, impact_amplitude_;
+  double h_;
+  int steps_per_tick_;
+};
+
+class LanePlantWork {
+ public:
+  LanePlantWork(int n, int width);
+  const LanePlantWorkView& view() const { return view_; }
+
+ private:
+  DynamicsWork dynamics_;
+  LaneBuffer buffer_;
+  LanePlantWorkView view_;
+};
+
+// Throws std::invalid_argument if this CPU cannot run `target`.
+const PlantKernels& plant_kernels(SimdTarget target);
+
+}  // namespace armtune::lanes

@@ -1,0 +1,190 @@
+// Vector arithmetic of the lane kernels (method.md §4): xsimd 8 batches of doubles, included
+// only by the per-target kernel translation units, each of which defines
+// ARMTUNE_LANES_TARGET_SUFFIX and is compiled with -ffp-contract=off and its target's flags.
+//
+// Why the results are the same on every target and in every lane:
+//  * no fused multiply-add anywhere: the kernels are compiled without contraction and use
+//    xsimd's sse2, avx2 and avx512bw architectures, whose fma() is a separate multiply and add
+//    (the fma3<…> architectures, which fuse, are not used); so SSE2 (2 lanes), AVX2 (4) and
+//    AVX-512 (8) execute the same IEEE operations in the same order;
+//  * every xsimd function used (exp, expm1, log, pow, tanh, sqrt) is element-wise: its
+//    any()/all() branches only skip work whose result a later select() would discard;
+//  * sin and cos are not: xsimd picks the argument reduction from all() over the vector, and
+//    the reduction for |x| > 20π gives other bits for small arguments than the one for
+//    |x| <= 20π. sincos_lanes() therefore reduces each lane within its own range class (<= 20π,
+//    <= 823550, beyond or non-finite — the last by the C library, which a diverging lane alone
+//    can reach), so a lane's sin and cos never depend on its neighbours.
+#pragma once
+
+#if !defined(ARMTUNE_LANES_TARGET_SUFFIX)
+#error "simd_math.hpp belongs to the per-target lane kernels (define ARMTUNE_LANES_TARGET_SUFFIX)"
+#endif
+
+#include <cmath>
+
+// xsimd's non-template inline functions on these paths (the scalar argument reduction of sin/cos)
+// get a per-target name, so that the linker cannot hand one target's copy to another
+// (tests/lanes_symbols.sh checks every per-target object for shared code).
+#define ARMTUNE_LANES_CAT2(a, b) a##b
+#define ARMTUNE_LANES_CAT(a, b) ARMTUNE_LANES_CAT2(a, b)
+#define __ieee754_rem_pio2 ARMTUNE_LANES_CAT(armtune_rem_pio2_, ARMTUNE_LANES_TARGET_SUFFIX)
+#define __kernel_rem_pio2 ARMTUNE_LANES_CAT(armtune_kernel_rem_pio2_, ARMTUNE_LANES_TARGET_SUFFIX)
+#include <xsimd/xsimd.hpp>
+#undef __ieee754_rem_pio2
+#undef __kernel_rem_pio2
+
+#include "armtune/plants/lanes/lane_views.hpp"
+
+namespace armtune::lanes {
+
+template <class Tag>
+struct ArchOf;
+template <>
+struct ArchOf<Sse2Tag> {
+  using type = xsimd::sse2;
+};
+template <>
+struct ArchOf<Avx2Tag> {
+  using type = xsimd::avx2;
+};
+template <>
+struct ArchOf<Avx512Tag> {
+  using type = xsimd::avx512bw;
+};
+
+// One vector of lanes of target Tag.
+template <class Tag>
+using Vec = xsimd::batch<double, typename ArchOf<Tag>::type>;
+
+// Slot i of a lane array (see lane_buffer.hpp).
+template <class B>
+inline B load(const double* p, int i) {
+  return B::load_aligned(p + static_cast<long>(i) * static_cast<long>(B::size));
+}
+template <class B>
+inline void store(double* p, int i, const B& v) {
+  v.store_aligned(p + static_cast<long>(i) * static_cast<long>(B::size));
+}
+
+// std::max / std::min semantics per lane ((a < b) ? b : a): a NaN first argument stays.
+template <class B>
+inline B max_of(const B& a, const B& b) {
+  return xsimd::select(a < b, b, a);
+}
+template <class B>
+inline B min_of(const B& a, const B& b) {
+  return xsimd::select(b < a, b, a);
+}
+// Finite lanes (x − x is 0 exactly when x is finite).
+template <class B>
+inline auto finite(const B& x) {
+  return (x - x) == B(0.0);
+}
+
+// sin and cos of every lane, each reduced within its own range class (see the file comment).
+template <class B>
+inline void sincos_lanes(const B& x, B& s, B& c) {
+  const B ax = xsimd::abs(x);
+  const auto small = ax <= xsimd::constants::twentypi<B>();  // false for NaN
+  if (xsimd::all(small)) {
+    const auto r = xsimd::sincos(x);
+    s = r.first;
+    c = r.second;
+    return;
+  }
+  const auto r = xsimd::sincos(xsimd::select(small, x, B(0.0)));
+  s = r.first;
+  c = r.second;
+  const auto medium = !small && ax <= xsimd::constants::mediumpi<B>();
+  if (xsimd::any(medium)) {
+    // 64 lies in (20π, 823550]: every lane then takes the medium reduction
+    const auto m = xsimd::sincos(xsimd::select(medium, x, B(64.0)));
+    s = xsimd::select(medium, m.first, s);
+    c = xsimd::select(medium, m.second, c);
+  }
+  const auto rest = !(small || medium);
+  if (xsimd::any(rest)) {
+    alignas(64) double xs[B::size], ss[B::size], cs[B::size];
+    bool out[B::size];
+    x.store_aligned(xs);
+    s.store_aligned(ss);
+    c.store_aligned(cs);
+    for (std::size_t l = 0; l < B::size; ++l)
+      out[l] = !(__builtin_fabs(xs[l]) <= 823550.0);  // no std::abs: see lane_dynamics.hpp
+    for (std::size_t l = 0; l < B::size; ++l)
+      if (out[l]) {
+        ss[l] = std::sin(xs[l]);
+        cs[l] = std::cos(xs[l]);
+      }
+    s = B::load_aligned(ss);
+    c = B::load_aligned(cs);
+  }
+}
+
+template <class B>
+inline B sin_lanes(const B& x) {
+  const B ax = xsimd::abs(x);
+  if (xsimd::all(ax <= xsimd::constants::twentypi<B>())) return xsimd::sin(x);
+  B s, c;
+  sincos_lanes(x, s, c);
+  return s;
+}
+
+// Three lane-varying components.
+template <class B>
+struct V3 {
+  B x, y, z;
+};
+template <class B>
+inline V3<B> operator+(const V3<B>& a, const V3<B>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class B>
+inline V3<B> operator-(const V3<B>& a, const V3<B>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class B>
+inline V3<B>& operator+=(V3<B>& a, const V3<B>& b) {
+  return a = a + b;
+}
+template <class B>
+inline V3<B> operator*(const B& s, const V3<B>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class B>
+inline V3<B> cross(const V3<B>& a, const V3<B>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class B>
+inline B dot(const V3<B>& a, const V3<B>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+// Slots 3k, 3k+1, 3k+2 of a lane array.
+template <class B>
+inline V3<B> load3(const double* p, int k) {
+  return {load<B>(p, 3 * k), load<B>(p, 3 * k + 1), load<B>(p, 3 * k + 2)};
+}
+template <class B>
+inline void store3(double* p, int k, const V3<B>& v) {
+  store(p, 3 * k, v.x);
+  store(p, 3 * k + 1, v.y);
+  store(p, 3 * k + 2, v.z);
+}
+
+// A symmetric 3×3 matrix, upper triangle.
+template <class B>
+struct Sym3 {
+  B xx, xy, xz, yy, yz, zz;
+};
+template <class B>
+inline V3<B> operator*(const Sym3<B>& I, const V3<B>& v) {
+  return {I.xx * v.x + I.xy * v.y + I.xz * v.z, I.xy * v.x + I.yy * v.y + I.yz * v.z,
+          I.xz * v.x + I.yz * v.y + I.zz * v.z};
+}
+template <class B>
+inline Sym3<B> load_sym(const double* p, int k) {
+  return {load<B>(p, 6 * k),     load<B>(p, 6 * k + 1), load<B>(p, 6 * k + 2),
+          load<B>(p, 6 * k + 3), load<B>(p, 6 * k + 4), load<B>(p, 6 * k + 5)};
+}
+
+}  // namespace armtune::lanes
