@@ -67,7 +67,7 @@ foreach(src ${armtune_lane_srcs})
   if(src MATCHES "_avx2\\.cpp$")
     list(APPEND opts -mavx2)
   elseif(src MATCHES "_avx512\\.cpp$")
-    list(APPEND opts -mavx512f -mavx512cd -mavx512dq -mavx512bw -Wno-maybe-uninitialized)  # GCC 12: false positives inside the AVX-512 intrinsics
+    list(APPEND opts -mavx512f -mavx512cd -mavx512dq -mavx512bw -Wno-uninitialized -Wno-maybe-uninitialized)  # GCC 12: false positives in the AVX-512 intrinsics
   endif()
   set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS "${opts}")
 endforeach()
@@ -77,6 +77,7 @@ armtune_add_module(plants Eigen3::Eigen tomlplusplus::tomlplusplus PkgConfig::OD
 # Debian's xsimd target names a non-existent link library (xtl): use its include directory only.
 target_include_directories(armtune_plants SYSTEM PRIVATE ${xsimd_INCLUDE_DIRS})
 armtune_add_module(toolkit armtune_plants nlohmann_json::nlohmann_json)
+target_include_directories(armtune_toolkit SYSTEM PRIVATE ${xsimd_INCLUDE_DIRS})
 armtune_add_module(optimisers armtune_toolkit NLopt::nlopt Threads::Threads)
 armtune_add_module(analysis armtune_optimisers Ceres::ceres)
 

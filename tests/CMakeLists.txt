@@ -33,3 +33,7 @@ add_test(NAME find_package_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+
+# The per-target lane kernels define no code another translation unit could share (see the script).
+add_test(NAME lanes_symbols
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols.sh $<TARGET_FILE:armtune_plants> $<TARGET_FILE:armtune_toolkit>)

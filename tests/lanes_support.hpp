@@ -1,0 +1,77 @@
+// Shared helpers of the lane-kernel tests (test_toolkit_lanes_*.cpp): loading a config, running
+// the scalar ClosedLoop and a LaneBatch on the same specs, and comparing their results.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "armtune/toolkit/closed_loop.hpp"
+#include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/lanes/lane_batch.hpp"
+
+namespace armtune::test {
+
+inline std::string config_path(const std::string& name) { return std::string(ARMTUNE_SOURCE_DIR) + "/configs/" + name; }
+
+// configs/<name> on the analytic plant with a short horizon (steady state from half of it) and
+// the overrides; the [tuning] table is not checked here (another module reads it).
+inline Experiment load_short(const std::string& name, double horizon, const std::vector<std::string>& sets = {},
+                             const std::string& controller = "") {
+  LoadOptions lo;
+  lo.plant = "analytic";
+  lo.controller = controller;
+  lo.check_unknown = false;
+  lo.overrides = {"scenario.horizon=" + std::to_string(horizon), "metrics.t_ss=" + std::to_string(0.5 * horizon)};
+  lo.overrides.insert(lo.overrides.end(), sets.begin(), sets.end());
+  return load_experiment(config_path(name), lo);
+}
+
+inline RunResult scalar_run(const Experiment& x, const ControllerSpec& spec,
+                            double bound = std::numeric_limits<double>::infinity()) {
+  ClosedLoop loop(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost);
+  RunOptions options;
+  options.bound = bound;
+  return loop.run(spec, options);
+}
+
+inline std::vector<RunResult> lane_runs(const Experiment& x, const std::vector<ControllerSpec>& specs,
+                                        const std::vector<double>& bounds = {}, const lanes::LaneOptions& options = {},
+                                        bool refill = true) {
+  lanes::LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, specs.front(), options);
+  return lanes::run_all(batch, specs, bounds, refill);
+}
+
+// Relative agreement of two cost values (absolute below 1).
+inline double rel_diff(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
+
+// The batched run against the scalar one: the same status, reason, ticks and t_stop, and J and
+// every cost term within `tol` relative.
+inline void expect_agrees(const RunResult& lane, const RunResult& scalar, double tol = 1e-9) {
+  EXPECT_EQ(lane.status, scalar.status);
+  EXPECT_EQ(lane.reason, scalar.reason);
+  EXPECT_EQ(lane.ticks, scalar.ticks);
+  EXPECT_EQ(lane.t_stop, scalar.t_stop);
+  EXPECT_LE(rel_diff(lane.J, scalar.J), tol) << "J " << lane.J << " vs " << scalar.J;
+  EXPECT_LE(rel_diff(lane.cost.J, scalar.cost.J), tol) << "cost.J";
+  EXPECT_LE(rel_diff(lane.cost.J_ss, scalar.cost.J_ss), tol) << "J_ss";
+  EXPECT_LE(rel_diff(lane.cost.J_tv, scalar.cost.J_tv), tol) << "J_tv";
+  EXPECT_LE(rel_diff(lane.cost.J_os, scalar.cost.J_os), tol) << "J_os";
+  EXPECT_LE(rel_diff(lane.cost.J_ts, scalar.cost.J_ts), tol) << "J_ts";
+}
+
+// Two results of the lane kernel carry the same bits.
+inline void expect_identical(const RunResult& a, const RunResult& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.ticks, b.ticks);
+  const double av[] = {a.J, a.cost.J, a.cost.J_ss, a.cost.J_tv, a.cost.J_os, a.cost.J_ts};
+  const double bv[] = {b.J, b.cost.J, b.cost.J_ss, b.cost.J_tv, b.cost.J_os, b.cost.J_ts};
+  EXPECT_EQ(std::memcmp(av, bv, sizeof av), 0) << "J " << a.J << " vs " << b.J;
+}
+
+}  // namespace armtune::test

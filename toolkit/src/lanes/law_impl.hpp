@@ -1,0 +1,250 @@
+// The control laws for one vector of lanes (method.md §3; controller.cpp's laws with the
+// operators of §2: boundary-layer mapping, fractional cascade, RBF network), each lane with its
+// own parameters and states. Included by kernel_<target>.cpp only. The operations follow
+// controller.cpp, fractional.cpp and rbf_network.cpp in order, so a lane agrees with the scalar
+// law to rounding (the vector math differs from the C library by an ulp or so).
+#pragma once
+
+#include "armtune/plants/lanes/simd_math.hpp"
+#include "armtune/toolkit/lanes/loop_views.hpp"
+
+namespace armtune::lanes::detail {
+
+template <class B>
+inline B param(const GroupView& g, int slot, int i = 0) {
+  return load<B>(g.params, slot + i);
+}
+
+// Writes lane `lane` of v into slot `slot` of p (the other lanes keep their values).
+template <class B>
+inline void store_lane(double* p, int slot, int lane, const B& v) {
+  alignas(64) double tmp[B::size];
+  v.store_aligned(tmp);
+  p[static_cast<long>(slot) * static_cast<long>(B::size) + lane] = tmp[lane];
+}
+
+// sat(x) = x on [−1, 1], ±1 outside (boundary_layer.hpp); NaN stays NaN.
+template <class B>
+inline B sat(const B& x) {
+  return xsimd::select(x > B(1.0), B(1.0), xsimd::select(x < B(-1.0), B(-1.0), x));
+}
+template <class B>
+inline B sign(const B& x) {
+  return xsimd::select(x > B(0.0), B(1.0), xsimd::select(x < B(0.0), B(-1.0), B(0.0)));
+}
+// ψ(x) = |x|^α sign(x), 0 at 0 (method.md §2.1).
+template <class B>
+inline B psi(const B& x, const B& alpha) {
+  const B m = xsimd::pow(xsimd::abs(x), alpha);
+  return xsimd::select(x == B(0.0), B(0.0), xsimd::select(x > B(0.0), m, -m));
+}
+// φ_δ(x) = |x|^α sat(x/δ) and its slope, from one |x|^α (boundary_layer.hpp, method.md §2.1).
+template <class B>
+inline void phi_delta(const B& x, const B& alpha, const B& delta, B& value, B& slope) {
+  const B ax = xsimd::abs(x);
+  const auto zero = ax == B(0.0);
+  const B p = xsimd::pow(ax, alpha);
+  value = xsimd::select(zero, B(0.0), p * sat(x / delta));
+  slope = xsimd::select(zero, B(0.0), xsimd::select(ax <= delta, ((B(1.0) + alpha) * p) / delta, (alpha * p) / ax));
+}
+
+// One Oustaloup section k of s^r over [ω_b, ω_h] (fractional.cpp): its pole and c = zero − pole.
+template <class B>
+inline void oustaloup_section(const B& r, const B& omega_b, const B& ratio, int k, int order, B& pole, B& c) {
+  const B m(2.0 * order + 1.0);
+  const B base(static_cast<double>(k + order));
+  const B zero = omega_b * xsimd::pow(ratio, (base + B(0.5) * (B(1.0) - r)) / m);
+  pole = omega_b * xsimd::pow(ratio, (base + B(0.5) * (B(1.0) + r)) / m);
+  c = zero - pole;
+}
+
+// The cascade's sections and gain for the lanes' μ (method.md §2.2, fractional.cpp), then each
+// section's exact discretisation under the input hold, into the derived slots of `lane`.
+template <class Tag>
+void setup_fractional(const LoopView& L, const GroupView& g, int lane) {
+  using B = Vec<Tag>;
+  const LawLayout& w = L.law;
+  const B mu = param<B>(g, w.mu), omega_b = param<B>(g, w.omega_b), omega_h = param<B>(g, w.omega_h);
+  const B ratio = omega_h / omega_b;
+  const B T(L.period);
+  int s = 0;
+  const auto add = [&](const B& pole, const B& c, const B& d) {
+    const B x = pole * T;
+    const B decay = xsimd::exp(-x);
+    const B held = -xsimd::expm1(-x) / x;
+    B now, before;
+    if (!w.first_order_hold) {
+      before = B(0.0);
+      now = T * held;
+    } else {
+      const B x2 = x * x, x3 = x2 * x, x4 = x3 * x;
+      const auto series = x < B(1e-2);
+      now = xsimd::select(series, T * (B(0.5) - x / B(6.0) + x2 / B(24.0) - x3 / B(120.0) + x4 / B(720.0)),
+                          (T * (B(1.0) - held)) / x);
+      before = xsimd::select(series, T * (B(0.5) - x / B(3.0) + x2 / B(8.0) - x3 / B(30.0) + x4 / B(144.0)),
+                             (T * (held - decay)) / x);
+    }
+    store_lane(g.params, w.sec_decay + s, lane, decay);
+    store_lane(g.params, w.sec_prev + s, lane, before);
+    store_lane(g.params, w.sec_now + s, lane, now);
+    store_lane(g.params, w.sec_c + s, lane, c);
+    store_lane(g.params, w.sec_d + s, lane, d);
+    store_lane(g.params, w.sec_pole + s, lane, pole);
+    ++s;
+  };
+  B pole, c, gain;
+  if (!w.refined) {
+    for (int k = -w.order; k <= w.order; ++k) {
+      oustaloup_section(-mu, omega_b, ratio, k, w.order, pole, c);
+      add(pole, c, B(1.0));
+    }
+    gain = xsimd::pow(omega_h, -mu);
+  } else {
+    // (d s + b ω_h)/(d μ s² + b ω_h s + d (1−μ)) = (1/μ)(s + z)/((s + p_fast)(s + p_slow)), q = 1 − μ
+    const B b = param<B>(g, w.refined_b), d = param<B>(g, w.refined_d);
+    const B a2 = d * mu, a1 = b * omega_h, a0 = d * (B(1.0) - mu);
+    const B p_fast = (a1 + xsimd::sqrt(a1 * a1 - B(4.0) * a2 * a0)) / (B(2.0) * a2);
+    const B p_slow = a0 / (a2 * p_fast);
+    const B zero = b * omega_h / d;
+    add(p_fast, zero - p_fast, B(1.0));
+    for (int k = -w.order; k <= w.order; ++k) {
+      oustaloup_section(B(1.0) - mu, omega_b, ratio, k, w.order, pole, c);
+      add(pole, c, B(1.0));
+    }
+    add(p_slow, B(1.0), B(0.0));
+    gain = xsimd::pow(d * omega_h / b, B(1.0) - mu) / mu;
+  }
+  store_lane(g.params, w.gain, lane, gain);
+}
+
+// RBF widths and the σ-modified weight law's exact decay and drive (rbf_network.cpp, §2.3).
+template <class Tag>
+void setup_rbf(const LoopView& L, const GroupView& g, int lane) {
+  using B = Vec<Tag>;
+  const LawLayout& w = L.law;
+  for (int i = 0; i < w.nodes; ++i) {
+    const B b = param<B>(g, w.widths, i);
+    store_lane(g.params, w.inv_two_b2 + i, lane, B(1.0) / (B(2.0) * (b * b)));
+  }
+  const B sigma = param<B>(g, w.sigma), T(L.period);
+  const auto leaky = sigma > B(0.0);
+  for (int j = 0; j < w.n; ++j) {
+    const B gamma = param<B>(g, w.gamma, j);
+    const B x = -gamma * sigma * T;
+    store_lane(g.params, w.rbf_decay + j, lane, xsimd::select(leaky, xsimd::exp(x), B(1.0)));
+    store_lane(g.params, w.rbf_drive + j, lane, xsimd::select(leaky, -xsimd::expm1(x) / sigma, gamma * T));
+  }
+}
+
+// The fractional cascade's step (SectionCascadeIntegral::step): u, du -> value y (g.sig · gain)
+// and derivative yd (g.rate · gain). A lane at its first tick (t = 0) does not advance.
+template <class Tag>
+void fractional_step(const LoopView& L, const GroupView& g, const typename Vec<Tag>::batch_bool_type& advance) {
+  using B = Vec<Tag>;
+  const LawLayout& w = L.law;
+  const int n = w.n;
+  for (int j = 0; j < n; ++j) {
+    store(g.sig, j, load<B>(g.u, j));
+    store(g.rate, j, load<B>(g.du, j));
+  }
+  for (int i = 0; i < w.sections; ++i) {
+    const B decay = param<B>(g, w.sec_decay, i), g_prev = param<B>(g, w.sec_prev, i);
+    const B g_now = param<B>(g, w.sec_now, i), c = param<B>(g, w.sec_c, i), d = param<B>(g, w.sec_d, i);
+    const B pole = param<B>(g, w.sec_pole, i);
+    for (int j = 0; j < n; ++j) {
+      const int slot = i * n + j;
+      const B in = load<B>(g.sig, j);
+      B x = load<B>(g.x, slot);
+      x = xsimd::select(advance, decay * x + g_prev * load<B>(g.prev, slot) + g_now * in, x);
+      store(g.x, slot, x);
+      store(g.prev, slot, in);
+      store(g.rate, j, c * (in - pole * x) + d * load<B>(g.rate, j));
+      store(g.sig, j, c * x + d * in);
+    }
+  }
+}
+
+// τ_nn = Ŵᵀh(s) with the weights at the start of the period, then the weight law over it
+// (RbfNetwork::evaluate_and_adapt); subtracts τ_nn from g.tau_cmd.
+template <class Tag>
+void rbf_step(const LoopView& L, const GroupView& g) {
+  using B = Vec<Tag>;
+  const LawLayout& w = L.law;
+  const int n = w.n, m = w.nodes;
+  for (int i = 0; i < m; ++i) {
+    B d2(0.0);
+    for (int k = 0; k < n; ++k) {
+      const B diff = param<B>(g, w.centres, i * n + k) - load<B>(g.s, k);
+      d2 = d2 + diff * diff;
+    }
+    store(g.hidden, i, xsimd::exp(-d2 * param<B>(g, w.inv_two_b2, i)));
+  }
+  for (int j = 0; j < n; ++j) {
+    B y(0.0);
+    for (int i = 0; i < m; ++i) y = y + load<B>(g.weights, j * m + i) * load<B>(g.hidden, i);
+    store(g.tau_cmd, j, load<B>(g.tau_cmd, j) - y);
+    const B decay = param<B>(g, w.rbf_decay, j), push = param<B>(g, w.rbf_drive, j) * load<B>(g.s, j);
+    for (int i = 0; i < m; ++i)
+      store(g.weights, j * m + i, decay * load<B>(g.weights, j * m + i) + push * load<B>(g.hidden, i));
+  }
+}
+
+// One control tick of the lanes' law at measured (qm, dqm) and the reference in g -> g.tau_cmd.
+template <class Tag>
+void law_tick(const LoopView& L, const GroupView& g, const double* qm, const double* dqm,
+              const typename Vec<Tag>::batch_bool_type& started) {
+  using B = Vec<Tag>;
+  const LawLayout& w = L.law;
+  const int n = w.n;
+  const B T(L.period);
+  if (w.law == kComputedTorque) {
+    for (int i = 0; i < n; ++i) {
+      const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
+      store(g.a, i, load<B>(g.ddq_d, i) - param<B>(g, w.kd, i) * ed - param<B>(g, w.kp, i) * e);
+    }
+    lane_inverse_dynamics<Tag>(L.nominal, g.dyn, qm, dqm, g.a);
+  } else if (w.law == kItsmc || w.law == kStItsmc) {
+    const B alpha = param<B>(g, w.alpha);
+    for (int i = 0; i < n; ++i) {
+      const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
+      const B p = psi(e, alpha), K1 = param<B>(g, w.K1, i), K2 = param<B>(g, w.K2, i);
+      const B s = ed + K1 * e + K2 * load<B>(g.z, i);
+      B a = load<B>(g.ddq_d, i) - K1 * ed - K2 * p;
+      if (w.law == kStItsmc)
+        a = a - (param<B>(g, w.k1, i) * xsimd::sqrt(xsimd::abs(s)) * sign(s) - load<B>(g.v, i));
+      else
+        a = a - (param<B>(g, w.K, i) * s + param<B>(g, w.eta, i) * sat(s / param<B>(g, w.Phi, i)));
+      store(g.s, i, s);
+      store(g.a, i, a);
+      store(g.v_ref, i, load<B>(dqm, i) - s);
+      store(g.z, i, load<B>(g.z, i) + T * p);
+      if (w.law == kStItsmc) store(g.v, i, load<B>(g.v, i) - T * param<B>(g, w.k2, i) * sign(s));
+    }
+    lane_inverse_dynamics_two_rate<Tag>(L.nominal, g.dyn, qm, dqm, g.v_ref, g.a);
+  } else {
+    const B alpha = param<B>(g, w.alpha), delta = param<B>(g, w.delta);
+    for (int i = 0; i < n; ++i) {
+      const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
+      B value, slope;
+      phi_delta(e, alpha, delta, value, slope);
+      store(g.u, i, value);
+      store(g.du, i, slope * ed);
+    }
+    fractional_step<Tag>(L, g, started);
+    const B gain = param<B>(g, w.gain);
+    for (int i = 0; i < n; ++i) {
+      const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
+      const B kp = param<B>(g, w.kp, i), ki = param<B>(g, w.ki, i);
+      const B s = ed + kp * e + ki * (gain * load<B>(g.sig, i));
+      const B ddq_r = load<B>(g.ddq_d, i) - kp * ed - ki * (gain * load<B>(g.rate, i));
+      store(g.s, i, s);
+      store(g.a, i, ddq_r - param<B>(g, w.K, i) * s - param<B>(g, w.eta, i) * sat(s / param<B>(g, w.Phi, i)));
+      store(g.v_ref, i, load<B>(dqm, i) - s);
+    }
+    lane_inverse_dynamics_two_rate<Tag>(L.nominal, g.dyn, qm, dqm, g.v_ref, g.a);
+  }
+  for (int i = 0; i < n; ++i) store(g.tau_cmd, i, load<B>(g.dyn.tau, i));
+  if (w.law == kRbfIitsmc) rbf_step<Tag>(L, g);
+}
+
+}  // namespace armtune::lanes::detail

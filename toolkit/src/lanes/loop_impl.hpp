@@ -1,0 +1,207 @@
+// The sampled-data closed loop of closed_loop.cpp for one vector of lanes (method.md §4, §6):
+// per lane its own clock, reference, law, delay line, saturation, cost and stop checks, in
+// ClosedLoop::run's order; branches are masks and each lane stops on its own. Included by
+// kernel_<target>.cpp only.
+#pragma once
+
+#include "cost_impl.hpp"
+#include "law_impl.hpp"
+
+namespace armtune::lanes {
+namespace detail {
+
+template <class B>
+using Mask = typename B::batch_bool_type;
+
+template <class B>
+inline Mask<B> lanes_where(const double* flags) {
+  return B::load_aligned(flags) != B(0.0);
+}
+template <class B>
+inline void flags_of(const Mask<B>& m, double* flags) {
+  xsimd::select(m, B(1.0), B(0.0)).store_aligned(flags);
+}
+
+// Reference::evaluate for joint i at the lanes' times t: q_d = offset + Σ A sin(ω t + φ),
+// dq_d = Σ (A ω) cos(·), ddq_d = −Σ ((A ω) ω) sin(·).
+template <class B>
+inline void reference_joint(const LoopView& L, int i, const B& t, B& q, B& dq, B& ddq) {
+  q = B(L.ref_offset[i]);
+  dq = B(0.0);
+  ddq = B(0.0);
+  for (int c = 0; c < L.components; ++c) {
+    const int k = c * L.n + i;
+    B s, co;
+    sincos_lanes(B(L.ref_omega[k]) * t + B(L.ref_phase[k]), s, co);
+    const B A(L.ref_amplitude[k]), Aw(L.ref_amplitude[k] * L.ref_omega[k]);
+    q = q + A * s;
+    dq = dq + Aw * co;
+    ddq = ddq - B(L.ref_amplitude[k] * L.ref_omega[k] * L.ref_omega[k]) * s;
+  }
+}
+
+// The torque computed `delay` ticks ago (zero before the first arrives), then the saturation.
+template <class Tag>
+void apply_practical_effects(const LoopView& L, const GroupView& g, const Vec<Tag>& lane_tick) {
+  using B = Vec<Tag>;
+  const int n = L.n;
+  if (L.delay > 0) {
+    const long ring = L.delay + 1;
+    const int write = static_cast<int>(*g.group_tick % ring), read = static_cast<int>((*g.group_tick + 1) % ring);
+    const auto early = lane_tick < B(static_cast<double>(L.delay));
+    for (int i = 0; i < n; ++i) {
+      store(g.delay, write * n + i, load<B>(g.tau_cmd, i));
+      store(g.tau, i, xsimd::select(early, B(0.0), load<B>(g.delay, read * n + i)));
+    }
+  } else {
+    for (int i = 0; i < n; ++i) store(g.tau, i, load<B>(g.tau_cmd, i));
+  }
+  if (L.saturation)
+    for (int i = 0; i < n; ++i) {
+      const B lim(L.effort_limit[i]);
+      store(g.tau, i, min_of(max_of(load<B>(g.tau, i), -lim), lim));
+    }
+}
+
+// Records `kind`, the ticks (the lane's count + extra) and the cost terms for every loaded lane
+// in `which` that has not stopped yet; returns how many.
+template <class Tag>
+int record_stops(const GroupView& g, const Mask<Vec<Tag>>& which, int kind, const Vec<Tag> terms[5], long extra) {
+  constexpr int V = static_cast<int>(Vec<Tag>::size);
+  alignas(64) double flags[V];
+  flags_of<Vec<Tag>>(which, flags);
+  int count = 0;
+  for (int l = 0; l < V; ++l)
+    if (flags[l] != 0.0 && g.loaded[l] && g.stop[l].kind == kRunning) {
+      g.stop[l].kind = kind;
+      g.stop[l].ticks = g.tick[l] + extra;
+      record_cost<Tag>(terms, l, g.stop[l]);
+      ++count;
+    }
+  return count;
+}
+
+}  // namespace detail
+
+template <class Tag>
+void lane_restart(const LoopView& L, const GroupView& g, int lane) {
+  using B = Vec<Tag>;
+  // q(0) = q_d(0) + e(0), dq(0) = dq_d(0) + ė(0)
+  for (int i = 0; i < L.n; ++i) {
+    B q, dq, ddq;
+    detail::reference_joint(L, i, B(0.0), q, dq, ddq);
+    detail::store_lane(g.q, i, lane, q + B(L.initial_error[i]));
+    detail::store_lane(g.dq, i, lane, dq + B(L.initial_rate_error[i]));
+  }
+  const LawLayout& w = L.law;
+  detail::fill_lane<Tag>(g.z, L.n, lane, 0.0);
+  detail::fill_lane<Tag>(g.v, L.n, lane, 0.0);
+  detail::fill_lane<Tag>(g.x, w.sections * L.n, lane, 0.0);
+  detail::fill_lane<Tag>(g.prev, w.sections * L.n, lane, 0.0);
+  detail::fill_lane<Tag>(g.weights, w.nodes * L.n, lane, 0.0);
+  detail::cost_reset<Tag>(L, g, lane);
+  g.tick[lane] = 0;
+  g.stop[lane] = StopRecord{};
+}
+
+template <class Tag>
+void lane_setup(const LoopView& L, const GroupView& g, int lane) {
+  if (L.law.law == kRbfIitsmc) {
+    detail::setup_fractional<Tag>(L, g, lane);
+    detail::setup_rbf<Tag>(L, g, lane);
+  }
+  lane_restart<Tag>(L, g, lane);
+}
+
+template <class Tag>
+int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
+  using B = Vec<Tag>;
+  using detail::Mask;
+  constexpr int V = static_cast<int>(B::size);
+  const int n = L.n;
+  for (long it = 0; it < max_ticks; ++it) {
+    alignas(64) double t_l[V], k_l[V], step_l[V], check_l[V];
+    for (int l = 0; l < V; ++l) {
+      const long k = g.tick[l];
+      k_l[l] = static_cast<double>(k);
+      t_l[l] = static_cast<double>(k) * L.period;
+      step_l[l] = static_cast<double>(k * L.plant.steps_per_tick);
+      check_l[l] = (k + 1) % L.bound_check_ticks == 0 ? 1.0 : 0.0;
+    }
+    const B t = B::load_aligned(t_l), lane_tick = B::load_aligned(k_l);
+    const Mask<B> started = lane_tick > B(0.0), check = detail::lanes_where<B>(check_l);
+    for (int l = 0; l < V; ++l) g.step[l] = step_l[l];
+    for (int i = 0; i < n; ++i) {
+      B q, dq, ddq;
+      detail::reference_joint(L, i, t, q, dq, ddq);
+      store(g.q_d, i, q);
+      store(g.dq_d, i, dq);
+      store(g.ddq_d, i, ddq);
+    }
+    const double *qm = g.q, *dqm = g.dq;
+    if (L.noise) {  // measured = true + std · the scenario's normal stream at the lane's tick
+      for (int i = 0; i < n; ++i)
+        for (int l = 0; l < V; ++l) {
+          const double* row = L.noise + g.tick[l] * 2 * n;
+          g.q_meas[i * V + l] = g.q[i * V + l] + L.noise_q_std * row[2 * i];
+          g.dq_meas[i * V + l] = g.dq[i * V + l] + L.noise_dq_std * row[2 * i + 1];
+        }
+      qm = g.q_meas;
+      dqm = g.dq_meas;
+    }
+    detail::law_tick<Tag>(L, g, qm, dqm, started);
+    detail::apply_practical_effects<Tag>(L, g, lane_tick);
+    Mask<B> torque_ok = B(0.0) == B(0.0);
+    for (int i = 0; i < n; ++i) {
+      store(g.e, i, load<B>(g.q, i) - load<B>(g.q_d, i));
+      torque_ok = torque_ok && finite(load<B>(g.tau, i));
+    }
+    B terms[5];
+    int stopped = 0;
+    if (!xsimd::all(torque_ok)) {
+      detail::cost_weighted<Tag>(L, g, false, terms);
+      stopped += detail::record_stops<Tag>(g, !torque_ok, kNonFiniteTorque, terms, 0);
+    }
+    detail::cost_add<Tag>(L, g, t, started);
+    Mask<B> done = !torque_ok;
+    if (xsimd::any(check)) {
+      detail::cost_weighted<Tag>(L, g, false, terms);
+      const Mask<B> ceiling = check && !done && terms[0] > B(L.ceiling);
+      const Mask<B> bound = check && !done && !ceiling && terms[0] > load<B>(g.bound, 0);
+      stopped += detail::record_stops<Tag>(g, ceiling, kCeiling, terms, 1);
+      stopped += detail::record_stops<Tag>(g, bound, kBound, terms, 1);
+      done = done || ceiling || bound;
+    }
+    lane_plant_advance<Tag>(L.plant, g.plant, g.q, g.dq, g.tau, g.step);
+    Mask<B> state_ok = torque_ok, inside = torque_ok;
+    for (int i = 0; i < n; ++i) {
+      const B q = load<B>(g.q, i), dq = load<B>(g.dq, i);
+      state_ok = state_ok && finite(q) && finite(dq);
+      inside =
+          inside && !(xsimd::abs(q - load<B>(g.q_d, i)) > B(L.max_abs_error)) && !(xsimd::abs(dq) > B(L.rate_bound[i]));
+    }
+    const Mask<B> bad_state = !done && !state_ok, out = !done && state_ok && !inside;
+    if (xsimd::any(bad_state || out)) {
+      detail::cost_weighted<Tag>(L, g, false, terms);
+      stopped += detail::record_stops<Tag>(g, bad_state, kNonFiniteState, terms, 1);
+      stopped += detail::record_stops<Tag>(g, out, kStateBound, terms, 1);
+    }
+    done = done || bad_state || out;
+    for (int l = 0; l < V; ++l) ++g.tick[l];
+    ++*g.group_tick;
+    const Mask<B> finished = !done && B::load_aligned(k_l) + B(1.0) == B(static_cast<double>(L.ticks));
+    if (xsimd::any(finished)) {
+      detail::cost_weighted<Tag>(L, g, true, terms);
+      stopped += detail::record_stops<Tag>(g, finished, kFinished, terms, 0);
+    }
+    // Lanes nobody waits for restart at once; loaded ones stay frozen for the caller.
+    alignas(64) double flags[V];
+    detail::flags_of<B>(done || finished, flags);
+    for (int l = 0; l < V; ++l)
+      if (flags[l] != 0.0 && !g.loaded[l]) lane_restart<Tag>(L, g, l);
+    if (stopped > 0) return stopped;
+  }
+  return 0;
+}
+
+}  // namespace armtune::lanes
