@@ -13,20 +13,28 @@ namespace detail {
 // about J_z: x = cθ J_x + sθ J_y, y = cθ J_y − sθ J_x, z = J_z. World CoM c = o_k + Σ_c com_c
 // (x, y, z)_c and world inertia R I Rᵀ (R = [x y z]). For a DH placement the extra products
 // are by exact 0s and 1s, so the frames come out with the bits of dynamics.cpp's DH recursion.
-template <class Tag>
+template <class Tag, int N>
 void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const double* q) {
   using B = Vec<Tag>;
+  const int n = N > 0 ? N : arm.n;
   V3<B> X{B(1.0), B(0.0), B(0.0)}, Y{B(0.0), B(1.0), B(0.0)}, Z{B(0.0), B(0.0), B(1.0)};
   V3<B> o{B(0.0), B(0.0), B(0.0)};
-  for (int k = 0; k < arm.n; ++k) {
+  // The joint angles' sines first: the vector math is called out of line, and a call in the
+  // recursion would spill every frame vector (all vector registers are caller-saved).
+  for (int k = 0; k < n; ++k) {
+    B st, ct;
+    sincos_lanes(load<B>(q, k) + B(arm.theta_offset[k]), st, ct);
+    store(w.trig, 2 * k, st);
+    store(w.trig, 2 * k + 1, ct);
+  }
+  for (int k = 0; k < n; ++k) {
     const double* R = arm.rotation + 9 * k;
     const double* p = arm.translation + 3 * k;
     const V3<B> jx = B(R[0]) * X + B(R[3]) * Y + B(R[6]) * Z;
     const V3<B> jy = B(R[1]) * X + B(R[4]) * Y + B(R[7]) * Z;
     const V3<B> jz = B(R[2]) * X + B(R[5]) * Y + B(R[8]) * Z;
     const V3<B> oj = o + (B(p[0]) * X + B(p[1]) * Y + B(p[2]) * Z);
-    B st, ct;
-    sincos_lanes(load<B>(q, k) + B(arm.theta_offset[k]), st, ct);
+    const B st = load<B>(w.trig, 2 * k), ct = load<B>(w.trig, 2 * k + 1);
     const V3<B> x = ct * jx + st * jy;
     const V3<B> y = ct * jy - st * jx;
     const V3<B>& z = jz;
@@ -60,15 +68,16 @@ void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const dou
 //   β_{k+1} = β_k + α_k × r_k + w_k × (ω_k × r_k), r_k = P_{k+1} − P_k,  β_0 = −g,
 //   n_k = I α_k + ½(ω × I w + w × I ω − I (ω × w))  (= I α + ω × I ω with one rate),
 // then τ_k = z_k · Σ_{j>=k} (n_j + c_j × f_j) + (P_k × z_k) · Σ_{j>=k} f_j, f_j = m_j a_cj.
-template <class Tag, bool kVel, bool kTwo, bool kAcc, bool kGrav>
+template <class Tag, int N, bool kVel, bool kTwo, bool kAcc, bool kGrav>
 void newton_euler(const LaneArmView& arm, const DynamicsView& w, const double* dq, const double* v, const double* ddq,
                   double* out) {
   using B = Vec<Tag>;
+  const int n = N > 0 ? N : arm.n;
   const B zero(0.0);
   V3<B> omega_prev{zero, zero, zero}, omega_v_prev{zero, zero, zero}, alpha{zero, zero, zero};
   V3<B> beta{zero, zero, zero};
   if constexpr (kGrav) beta = V3<B>{B(-arm.gravity[0]), B(-arm.gravity[1]), B(-arm.gravity[2])};
-  for (int k = 0; k < arm.n; ++k) {
+  for (int k = 0; k < n; ++k) {
     const V3<B> z = load3<B>(w.axis, k);
     const V3<B> P = load3<B>(w.point, k);
     const V3<B> c = load3<B>(w.com, k);
@@ -98,7 +107,7 @@ void newton_euler(const LaneArmView& arm, const DynamicsView& w, const double* d
     const V3<B> f = B(arm.mass[k]) * acc_c;
     store3(w.force, k, f);
     store3(w.moment, k, n_k + cross(c, f));
-    if (k + 1 < arm.n) {
+    if (k + 1 < n) {
       const V3<B> r = load3<B>(w.point, k + 1) - P;
       if constexpr (kVel)
         beta += cross(alpha, r) + cross(omega_v, cross(omega, r));
@@ -109,7 +118,7 @@ void newton_euler(const LaneArmView& arm, const DynamicsView& w, const double* d
     omega_v_prev = omega_v;
   }
   V3<B> f{zero, zero, zero}, m0{zero, zero, zero};
-  for (int k = arm.n - 1; k >= 0; --k) {
+  for (int k = n - 1; k >= 0; --k) {
     f += load3<B>(w.force, k);
     m0 += load3<B>(w.moment, k);
     B t = dot(load3<B>(w.axis, k), m0) + dot(load3<B>(w.plucker, k), f);
@@ -121,10 +130,10 @@ void newton_euler(const LaneArmView& arm, const DynamicsView& w, const double* d
 // CRBA in one backward pass over subtree inertias about the base origin (dynamics.cpp):
 // M_ji = z_j · L_i + (P_j × z_j) · p_i for j <= i, with the subtree's momentum under joint i's
 // unit twist p = z × h + m (P × z), L = I_c z + h × (P × z).
-template <class Tag>
+template <class Tag, int N>
 void composite_rigid_body(const LaneArmView& arm, const DynamicsView& w) {
   using B = Vec<Tag>;
-  const int n = arm.n;
+  const int n = N > 0 ? N : arm.n;
   const B zero(0.0);
   Sym3<B> Ic{zero, zero, zero, zero, zero, zero};
   V3<B> h{zero, zero, zero};
@@ -156,10 +165,10 @@ void composite_rigid_body(const LaneArmView& arm, const DynamicsView& w) {
 }
 
 // M x = b by M = L D Lᵀ in place of x (dynamics.cpp's ldlt_solve, one division per column).
-template <class Tag>
+template <class Tag, int N>
 void ldlt_solve(const DynamicsView& w, double* x) {
   using B = Vec<Tag>;
-  const int n = w.n;
+  const int n = N > 0 ? N : w.n;
   for (int j = 0; j < n; ++j) {
     B pivot = load<B>(w.M, j + j * n);
     for (int k = 0; k < j; ++k) {
@@ -188,48 +197,72 @@ void ldlt_solve(const DynamicsView& w, double* x) {
   }
 }
 
+// The six-joint arm (the paper's UR3) gets loops of compile-time length, which unroll; any other
+// length takes the same code with a run-time bound.
+template <class Tag, int N>
+void forward_dynamics(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
+                      const double* tau) {
+  using B = Vec<Tag>;
+  forward_kinematics<Tag, N>(arm, w, q);
+  newton_euler<Tag, N, true, false, false, true>(arm, w, dq, nullptr, nullptr, w.tau);
+  composite_rigid_body<Tag, N>(arm, w);
+  const int n = N > 0 ? N : arm.n;
+  for (int k = 0; k < n; ++k) store(w.ddq, k, load<B>(tau, k) - load<B>(w.tau, k));
+  ldlt_solve<Tag, N>(w, w.ddq);
+}
+
 }  // namespace detail
 
 template <class Tag>
 void lane_forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const double* q) {
-  detail::forward_kinematics<Tag>(arm, w, q);
+  if (arm.n == 6)
+    detail::forward_kinematics<Tag, 6>(arm, w, q);
+  else
+    detail::forward_kinematics<Tag, 0>(arm, w, q);
 }
 
 template <class Tag>
 void lane_inverse_dynamics(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
                            const double* ddq) {
-  detail::forward_kinematics<Tag>(arm, w, q);
-  detail::newton_euler<Tag, true, false, true, true>(arm, w, dq, nullptr, ddq, w.tau);
+  lane_forward_kinematics<Tag>(arm, w, q);
+  if (arm.n == 6)
+    detail::newton_euler<Tag, 6, true, false, true, true>(arm, w, dq, nullptr, ddq, w.tau);
+  else
+    detail::newton_euler<Tag, 0, true, false, true, true>(arm, w, dq, nullptr, ddq, w.tau);
 }
 
 template <class Tag>
 void lane_inverse_dynamics_two_rate_at_kinematics(const LaneArmView& arm, const DynamicsView& w, const double* dq,
                                                   const double* v, const double* a) {
-  detail::newton_euler<Tag, true, true, true, true>(arm, w, dq, v, a, w.tau);
+  if (arm.n == 6)
+    detail::newton_euler<Tag, 6, true, true, true, true>(arm, w, dq, v, a, w.tau);
+  else
+    detail::newton_euler<Tag, 0, true, true, true, true>(arm, w, dq, v, a, w.tau);
 }
 
 template <class Tag>
 void lane_inverse_dynamics_two_rate(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
                                     const double* v, const double* a) {
-  detail::forward_kinematics<Tag>(arm, w, q);
-  detail::newton_euler<Tag, true, true, true, true>(arm, w, dq, v, a, w.tau);
+  lane_forward_kinematics<Tag>(arm, w, q);
+  lane_inverse_dynamics_two_rate_at_kinematics<Tag>(arm, w, dq, v, a);
 }
 
 template <class Tag>
 void lane_mass_matrix(const LaneArmView& arm, const DynamicsView& w, const double* q) {
-  detail::forward_kinematics<Tag>(arm, w, q);
-  detail::composite_rigid_body<Tag>(arm, w);
+  lane_forward_kinematics<Tag>(arm, w, q);
+  if (arm.n == 6)
+    detail::composite_rigid_body<Tag, 6>(arm, w);
+  else
+    detail::composite_rigid_body<Tag, 0>(arm, w);
 }
 
 template <class Tag>
 void lane_forward_dynamics(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
                            const double* tau) {
-  using B = Vec<Tag>;
-  detail::forward_kinematics<Tag>(arm, w, q);
-  detail::newton_euler<Tag, true, false, false, true>(arm, w, dq, nullptr, nullptr, w.tau);
-  detail::composite_rigid_body<Tag>(arm, w);
-  for (int k = 0; k < arm.n; ++k) store(w.ddq, k, load<B>(tau, k) - load<B>(w.tau, k));
-  detail::ldlt_solve<Tag>(w, w.ddq);
+  if (arm.n == 6)
+    detail::forward_dynamics<Tag, 6>(arm, w, q, dq, tau);
+  else
+    detail::forward_dynamics<Tag, 0>(arm, w, q, dq, tau);
 }
 
 }  // namespace armtune::lanes

@@ -19,7 +19,7 @@ template void lane_forward_dynamics<Tag>(const LaneArmView&, const DynamicsView&
                                          const double*);
 template void lane_plant_advance<Tag>(const LanePlantView&, const LanePlantWorkView&, double*, double*,
                                       const double*, const double*);
-template void lane_external_torque<Tag>(const LanePlantView&, const double*, const double*, double*);
+template void lane_external_torque<Tag>(const LanePlantView&, const double*, const double*, double*, double*);
 
 extern const DynamicsKernels ARMTUNE_LANES_DYNAMICS_TABLE = {
     static_cast<int>(Vec<Tag>::size),  &lane_forward_kinematics<Tag>, &lane_inverse_dynamics<Tag>,

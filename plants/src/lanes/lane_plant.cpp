@@ -15,7 +15,7 @@ DynamicsWork::DynamicsWork(int n, int width) {
   const std::size_t un = static_cast<std::size_t>(n);
   SlotPlan plan;
   const std::size_t axis = plan.take(3 * un), point = plan.take(3 * un), plucker = plan.take(3 * un);
-  const std::size_t com = plan.take(3 * un), inertia = plan.take(6 * un);
+  const std::size_t com = plan.take(3 * un), inertia = plan.take(6 * un), trig = plan.take(2 * un);
   const std::size_t force = plan.take(3 * un), moment = plan.take(3 * un), tau = plan.take(un);
   const std::size_t M = plan.take(un * un), ldlt = plan.take(un * un), inv_d = plan.take(un), ddq = plan.take(un);
   buffer_ = LaneBuffer(plan.used(), width);
@@ -25,6 +25,7 @@ DynamicsWork::DynamicsWork(int n, int width) {
   view_.plucker = buffer_.slot(plucker);
   view_.com = buffer_.slot(com);
   view_.inertia = buffer_.slot(inertia);
+  view_.trig = buffer_.slot(trig);
   view_.force = buffer_.slot(force);
   view_.moment = buffer_.slot(moment);
   view_.tau = buffer_.slot(tau);
@@ -43,6 +44,24 @@ void require(bool ok, const std::string& what) {
 std::vector<double> copy_vector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 }  // namespace
+
+void group_waves(const std::vector<double>& omega, const std::vector<double>& phase, std::vector<double>& wave_omega,
+                 std::vector<double>& wave_phase, std::vector<int>& wave_of) {
+  wave_omega.clear();
+  wave_phase.clear();
+  wave_of.clear();
+  for (std::size_t i = 0; i < omega.size(); ++i) {
+    std::size_t k = 0;
+    while (k < wave_omega.size() && !(wave_omega[k] == omega[i] && wave_phase[k] == phase[i])) ++k;
+    if (k == wave_omega.size()) {
+      wave_omega.push_back(omega[i]);
+      wave_phase.push_back(phase[i]);
+    }
+    wave_of.push_back(static_cast<int>(k));
+  }
+}
+
+namespace {}  // namespace
 
 LanePlantModel::LanePlantModel(const ArmModel& true_model, const PlantLoads& loads, const PlantSettings& settings,
                                double control_period)
@@ -79,6 +98,7 @@ LanePlantModel::LanePlantModel(const ArmModel& true_model, const PlantLoads& loa
     amplitude_ = copy_vector(d.amplitude);
     omega_ = copy_vector(d.omega);
     phase_ = d.phase.size() == 0 ? std::vector<double>(static_cast<std::size_t>(n), 0.0) : copy_vector(d.phase);
+    group_waves(omega_, phase_, wave_omega_, wave_phase_, wave_of_);
   }
   for (const Impact& imp : d.impacts) {
     require(imp.amplitude.size() == n, "impact amplitude needs n entries");
@@ -103,6 +123,10 @@ LanePlantView LanePlantModel::view() const {
   v.amplitude = amplitude_.data();
   v.omega = omega_.data();
   v.phase = phase_.data();
+  v.waves = static_cast<int>(wave_omega_.size());
+  v.wave_omega = wave_omega_.data();
+  v.wave_phase = wave_phase_.data();
+  v.wave_of = wave_of_.data();
   v.impacts = static_cast<int>(impact_time_.size());
   v.impact_time = impact_time_.data();
   v.impact_duration = impact_duration_.data();
@@ -115,7 +139,7 @@ LanePlantView LanePlantModel::view() const {
 
 LanePlantWork::LanePlantWork(int n, int width) : dynamics_(n, width) {
   const std::size_t un = static_cast<std::size_t>(n);
-  buffer_ = LaneBuffer(11 * un + 1, width);
+  buffer_ = LaneBuffer(12 * un + 1, width);
   view_.dyn = dynamics_.view();
   std::size_t s = 0;
   const auto take = [&](std::size_t slots) {
@@ -129,6 +153,7 @@ LanePlantWork::LanePlantWork(int n, int width) : dynamics_(n, width) {
   for (int i = 0; i < 4; ++i) view_.kq[i] = take(un);
   for (int i = 0; i < 4; ++i) view_.kv[i] = take(un);
   view_.time = take(1);
+  view_.waves = take(un);
 }
 
 const DynamicsKernels& dynamics_kernels(SimdTarget target) {

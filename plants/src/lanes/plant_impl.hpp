@@ -10,9 +10,12 @@ namespace armtune::lanes {
 // loads.cpp's external_torque, per lane: out_i = 0 + F_i(dq_i) + A_i sin(ω_i t + φ_i) + Σ active
 // impacts, in that order.
 template <class Tag>
-void lane_external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out) {
+void lane_external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out,
+                          double* scratch) {
   using B = Vec<Tag>;
   const B t = load<B>(t_lanes, 0);
+  if (p.disturbance)
+    for (int k = 0; k < p.waves; ++k) store(scratch, k, sin_lanes(B(p.wave_omega[k]) * t + B(p.wave_phase[k])));
   for (int i = 0; i < p.arm.n; ++i) {
     B o(0.0);
     if (p.friction) {
@@ -25,7 +28,7 @@ void lane_external_torque(const LanePlantView& p, const double* t_lanes, const d
       }
       o = o + fi;
     }
-    if (p.disturbance) o = o + B(p.amplitude[i]) * sin_lanes(B(p.omega[i]) * t + B(p.phase[i]));
+    if (p.disturbance) o = o + B(p.amplitude[i]) * load<B>(scratch, p.wave_of[i]);
     for (int j = 0; j < p.impacts; ++j) {
       const B start(p.impact_time[j]);
       auto active = t >= start;
@@ -44,7 +47,7 @@ void plant_acceleration(const LanePlantView& p, const LanePlantWorkView& w, cons
                         const double* dq, const double* tau, double* kv) {
   using B = Vec<Tag>;
   store(w.time, 0, t);
-  lane_external_torque<Tag>(p, w.time, dq, w.tau_net);
+  lane_external_torque<Tag>(p, w.time, dq, w.tau_net, w.waves);
   for (int i = 0; i < p.arm.n; ++i) store(w.tau_net, i, load<B>(tau, i) - load<B>(w.tau_net, i));
   lane_forward_dynamics<Tag>(p.arm, w.dyn, q, dq, w.tau_net);
   for (int i = 0; i < p.arm.n; ++i) store(kv, i, load<B>(w.dyn.ddq, i));

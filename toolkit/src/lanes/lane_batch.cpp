@@ -84,6 +84,8 @@ Group::Group(const LoopView& L, int width)
   std::vector<std::size_t> single_slots;
   for (std::size_t i = 0; i < std::size(singles); ++i) single_slots.push_back(plan.take(1));
   const std::size_t scratch = plan.take(8);
+  const std::size_t waves = static_cast<std::size_t>(L.ref_waves);
+  const std::size_t ref_sin = plan.take(waves), ref_cos = plan.take(waves);
   state = LaneBuffer(plan.used(), width);
   view.params = state.slot(params);
   for (std::size_t i = 0; i < std::size(per_joint); ++i) view.*per_joint[i] = state.slot(joint_slots[i]);
@@ -95,6 +97,8 @@ Group::Group(const LoopView& L, int width)
   view.delay = state.slot(delay);
   view.pre_level = state.slot(pre);
   view.scratch = state.slot(scratch);
+  view.ref_sin = state.slot(ref_sin);
+  view.ref_cos = state.slot(ref_cos);
   view.dyn = dynamics.view();
   view.plant = plant.view();
   view.tick = tick.data();
@@ -110,7 +114,8 @@ struct LaneBatch::Impl {
   LaneArm nominal;
   std::unique_ptr<LanePlantModel> plant;
   std::vector<double> ref_offset, ref_amplitude, ref_omega, ref_phase, e0, de0, effort, noise, rate_bound;
-  std::vector<double> impact_times, abs_e0, sign_e0, settle_band;
+  std::vector<double> impact_times, abs_e0, sign_e0, settle_band, ref_wave_omega, ref_wave_phase;
+  std::vector<int> ref_wave_of;
   double penalty = 0.0;
   std::vector<std::unique_ptr<Group>> groups;
   std::vector<Ended> ended;
@@ -163,6 +168,11 @@ LaneBatch::LaneBatch(const ArmModel& nominal, const ArmModel& true_model, const 
   L.ref_amplitude = I.ref_amplitude.data();
   L.ref_omega = I.ref_omega.data();
   L.ref_phase = I.ref_phase.data();
+  group_waves(I.ref_omega, I.ref_phase, I.ref_wave_omega, I.ref_wave_phase, I.ref_wave_of);
+  L.ref_waves = static_cast<int>(I.ref_wave_omega.size());
+  L.ref_wave_omega = I.ref_wave_omega.data();
+  L.ref_wave_phase = I.ref_wave_phase.data();
+  L.ref_wave_of = I.ref_wave_of.data();
   I.e0 = values(scenario.initial_error);
   I.de0 = values(scenario.initial_rate_error);
   L.initial_error = I.e0.data();

@@ -22,21 +22,31 @@ inline void flags_of(const Mask<B>& m, double* flags) {
   xsimd::select(m, B(1.0), B(0.0)).store_aligned(flags);
 }
 
-// Reference::evaluate for joint i at the lanes' times t: q_d = offset + Σ A sin(ω t + φ),
+// The reference's distinct sines and cosines sin(ω t + φ) at the lanes' times t.
+template <class B>
+inline void reference_waves(const LoopView& L, const GroupView& g, const B& t) {
+  for (int k = 0; k < L.ref_waves; ++k) {
+    B s, c;
+    sincos_lanes(B(L.ref_wave_omega[k]) * t + B(L.ref_wave_phase[k]), s, c);
+    store(g.ref_sin, k, s);
+    store(g.ref_cos, k, c);
+  }
+}
+
+// Reference::evaluate for joint i from the waves: q_d = offset + Σ A sin(ω t + φ),
 // dq_d = Σ (A ω) cos(·), ddq_d = −Σ ((A ω) ω) sin(·).
 template <class B>
-inline void reference_joint(const LoopView& L, int i, const B& t, B& q, B& dq, B& ddq) {
+inline void reference_joint(const LoopView& L, const GroupView& g, int i, B& q, B& dq, B& ddq) {
   q = B(L.ref_offset[i]);
   dq = B(0.0);
   ddq = B(0.0);
   for (int c = 0; c < L.components; ++c) {
     const int k = c * L.n + i;
-    B s, co;
-    sincos_lanes(B(L.ref_omega[k]) * t + B(L.ref_phase[k]), s, co);
-    const B A(L.ref_amplitude[k]), Aw(L.ref_amplitude[k] * L.ref_omega[k]);
-    q = q + A * s;
-    dq = dq + Aw * co;
-    ddq = ddq - B(L.ref_amplitude[k] * L.ref_omega[k] * L.ref_omega[k]) * s;
+    const B s = load<B>(g.ref_sin, L.ref_wave_of[k]), co = load<B>(g.ref_cos, L.ref_wave_of[k]);
+    const double A = L.ref_amplitude[k], w = L.ref_omega[k];
+    q = q + B(A) * s;
+    dq = dq + B(A * w) * co;
+    ddq = ddq - B(A * w * w) * s;
   }
 }
 
@@ -87,9 +97,10 @@ template <class Tag>
 void lane_restart(const LoopView& L, const GroupView& g, int lane) {
   using B = Vec<Tag>;
   // q(0) = q_d(0) + e(0), dq(0) = dq_d(0) + ė(0)
+  detail::reference_waves(L, g, B(0.0));
   for (int i = 0; i < L.n; ++i) {
     B q, dq, ddq;
-    detail::reference_joint(L, i, B(0.0), q, dq, ddq);
+    detail::reference_joint(L, g, i, q, dq, ddq);
     detail::store_lane(g.q, i, lane, q + B(L.initial_error[i]));
     detail::store_lane(g.dq, i, lane, dq + B(L.initial_rate_error[i]));
   }
@@ -131,9 +142,10 @@ int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
     const B t = B::load_aligned(t_l), lane_tick = B::load_aligned(k_l);
     const Mask<B> started = lane_tick > B(0.0), check = detail::lanes_where<B>(check_l);
     for (int l = 0; l < V; ++l) g.step[l] = step_l[l];
+    detail::reference_waves(L, g, t);
     for (int i = 0; i < n; ++i) {
       B q, dq, ddq;
-      detail::reference_joint(L, i, t, q, dq, ddq);
+      detail::reference_joint(L, g, i, q, dq, ddq);
       store(g.q_d, i, q);
       store(g.dq_d, i, dq);
       store(g.ddq_d, i, ddq);

@@ -27,7 +27,8 @@ class LanePlantModel {
  private:
   LaneArm arm_;
   bool friction_, stribeck_, rk4_;
-  std::vector<double> coulomb_, viscous_, static_, amplitude_, omega_, phase_;
+  std::vector<double> coulomb_, viscous_, static_, amplitude_, omega_, phase_, wave_omega_, wave_phase_;
+  std::vector<int> wave_of_;
   double smoothing_, stribeck_velocity_;
   std::vector<double> impact_time_, impact_duration_, impact_amplitude_;
   double h_;
@@ -47,5 +48,10 @@ class LanePlantWork {
 
 // Throws std::invalid_argument if this CPU cannot run `target`.
 const PlantKernels& plant_kernels(SimdTarget target);
+
+// The distinct (omega_i, phase_i) pairs of sines A_i sin(omega_i t + phase_i) (in order of first
+// appearance) and the pair of each i, so that equal sines are evaluated once.
+void group_waves(const std::vector<double>& omega, const std::vector<double>& phase, std::vector<double>& wave_omega,
+                 std::vector<double>& wave_phase, std::vector<int>& wave_of);
 
 }  // namespace armtune::lanes

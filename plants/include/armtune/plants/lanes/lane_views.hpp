@@ -28,6 +28,7 @@ struct DynamicsView {
   double* plucker = nullptr;  // 3n: point × axis, m
   double* com = nullptr;      // 3n: centre of mass of link k, m
   double* inertia = nullptr;  // 6n: link k's inertia about its CoM, base axes (xx xy xz yy yz zz)
+  double* trig = nullptr;     // 2n: sin and cos of q_k + offset_k
   // Newton–Euler temporaries
   double* force = nullptr;   // 3n: net force on link k, N
   double* moment = nullptr;  // 3n: net moment of link k about the base origin, N·m
@@ -65,6 +66,11 @@ struct LanePlantView {
   const double* amplitude = nullptr;  // n, N·m
   const double* omega = nullptr;      // n, rad/s
   const double* phase = nullptr;      // n, rad
+  // the distinct (ω, φ) pairs: joints that share one share its sine (same argument, same bits)
+  int waves = 0;
+  const double* wave_omega = nullptr;  // waves, rad/s
+  const double* wave_phase = nullptr;  // waves, rad
+  const int* wave_of = nullptr;        // n: the wave of joint i
   int impacts = 0;
   const double* impact_time = nullptr;       // impacts, s
   const double* impact_duration = nullptr;   // impacts, s (0 = a lasting step)
@@ -82,6 +88,7 @@ struct LanePlantWorkView {
   double* kq[4] = {nullptr, nullptr, nullptr, nullptr};  // n each
   double* kv[4] = {nullptr, nullptr, nullptr, nullptr};  // n each
   double* time = nullptr;                                // 1 slot: stage time per lane
+  double* waves = nullptr;                               // n slots: the disturbance's sines
 };
 
 // Inputs and outputs are lane arrays of n slots (q rad, dq and v rad/s, ddq and a rad/s², tau
@@ -129,16 +136,16 @@ struct DynamicsKernels {
 template <class Tag>
 void lane_plant_advance(const LanePlantView& plant, const LanePlantWorkView& w, double* q, double* dq,
                         const double* tau, const double* first_step);
-// tau_ext = F(dq) + tau_d(t) at per-lane times t (1 slot) -> out (n slots).
+// tau_ext = F(dq) + tau_d(t) at per-lane times t (1 slot) -> out (n slots); scratch: n slots.
 template <class Tag>
-void lane_external_torque(const LanePlantView& plant, const double* t, const double* dq, double* out);
+void lane_external_torque(const LanePlantView& plant, const double* t, const double* dq, double* out, double* scratch);
 
 // The plant instantiations of one target.
 struct PlantKernels {
   int width = 0;
   void (*advance)(const LanePlantView&, const LanePlantWorkView&, double*, double*, const double*,
                   const double*) = nullptr;
-  void (*external_torque)(const LanePlantView&, const double*, const double*, double*) = nullptr;
+  void (*external_torque)(const LanePlantView&, const double*, const double*, double*, double*) = nullptr;
 };
 
 }  // namespace armtune::lanes

@@ -63,7 +63,11 @@ struct LoopView {
   int components = 0;
   const double* ref_offset = nullptr;                                                 // n
   const double *ref_amplitude = nullptr, *ref_omega = nullptr, *ref_phase = nullptr;  // components × n
-  const double *initial_error = nullptr, *initial_rate_error = nullptr;               // n
+  // the distinct (ω, φ) pairs (group_waves in plants/lanes/lane_plant.hpp), evaluated once a tick
+  int ref_waves = 0;
+  const double *ref_wave_omega = nullptr, *ref_wave_phase = nullptr;     // ref_waves
+  const int* ref_wave_of = nullptr;                                      // components × n
+  const double *initial_error = nullptr, *initial_rate_error = nullptr;  // n
   // practical effects
   bool saturation = false;
   const double* effort_limit = nullptr;  // n
@@ -98,8 +102,9 @@ struct GroupView {
   double* pre_level = nullptr;                                                          // impacts·n
   double *next_impact = nullptr, *segment = nullptr, *time = nullptr, *step = nullptr;  // 1
   double *bound = nullptr, *mask = nullptr, *scratch = nullptr;                         // 1, 1, 8
-  DynamicsView dyn;         // the controller's Newton–Euler
-  LanePlantWorkView plant;  // the plant's stages
+  double *ref_sin = nullptr, *ref_cos = nullptr;  // ref_waves each: this tick's reference sines
+  DynamicsView dyn;                               // the controller's Newton–Euler
+  LanePlantWorkView plant;                        // the plant's stages
   // plain arrays of `width` entries
   long* tick = nullptr;        // ticks done since the lane was loaded
   int* loaded = nullptr;       // 1 while the lane's result is wanted
