@@ -29,7 +29,8 @@ target_include_directories(armtune_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_compile_definitions(armtune_bench_support PUBLIC ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(armtune_bench_support PUBLIC armtune_toolkit PkgConfig::ODE PRIVATE armtune_warnings)
 
-set(bench_srcs bench_dynamics.cpp bench_proto.cpp bench_peers.cpp bench_closed_loop.cpp bench_throughput.cpp)
+set(bench_srcs bench_dynamics.cpp bench_proto.cpp bench_peers.cpp bench_closed_loop.cpp bench_throughput.cpp
+  bench_lanes.cpp)
 if(ARMTUNE_BENCH_MUJOCO)
   list(APPEND bench_srcs mujoco_stepper.cpp)
 endif()
