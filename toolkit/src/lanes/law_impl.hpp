@@ -143,24 +143,25 @@ void fractional_step(const LoopView& L, const GroupView& g, const typename Vec<T
   using B = Vec<Tag>;
   const LawLayout& w = L.law;
   const int n = w.n;
+  // Joint by joint, so that the signal and its rate stay in registers along the cascade (the
+  // joints are independent; each section's update is the scalar one).
   for (int j = 0; j < n; ++j) {
-    store(g.sig, j, load<B>(g.u, j));
-    store(g.rate, j, load<B>(g.du, j));
-  }
-  for (int i = 0; i < w.sections; ++i) {
-    const B decay = param<B>(g, w.sec_decay, i), g_prev = param<B>(g, w.sec_prev, i);
-    const B g_now = param<B>(g, w.sec_now, i), c = param<B>(g, w.sec_c, i), d = param<B>(g, w.sec_d, i);
-    const B pole = param<B>(g, w.sec_pole, i);
-    for (int j = 0; j < n; ++j) {
+    B sig = load<B>(g.u, j), rate = load<B>(g.du, j);
+    for (int i = 0; i < w.sections; ++i) {
+      const B c = param<B>(g, w.sec_c, i), d = param<B>(g, w.sec_d, i);
       const int slot = i * n + j;
-      const B in = load<B>(g.sig, j);
       B x = load<B>(g.x, slot);
-      x = xsimd::select(advance, decay * x + g_prev * load<B>(g.prev, slot) + g_now * in, x);
+      x = xsimd::select(advance,
+                        param<B>(g, w.sec_decay, i) * x + param<B>(g, w.sec_prev, i) * load<B>(g.prev, slot) +
+                            param<B>(g, w.sec_now, i) * sig,
+                        x);
       store(g.x, slot, x);
-      store(g.prev, slot, in);
-      store(g.rate, j, c * (in - pole * x) + d * load<B>(g.rate, j));
-      store(g.sig, j, c * x + d * in);
+      store(g.prev, slot, sig);
+      rate = c * (sig - param<B>(g, w.sec_pole, i) * x) + d * rate;
+      sig = c * x + d * sig;
     }
+    store(g.sig, j, sig);
+    store(g.rate, j, rate);
   }
 }
 

@@ -4,7 +4,7 @@
 //
 // Why the results are the same on every target and in every lane:
 //  * no fused multiply-add anywhere: the kernels are compiled without contraction and use
-//    xsimd's sse2, avx2 and avx512bw architectures, whose fma() is a separate multiply and add
+//    xsimd's sse2, avx2 and avx512dq architectures, whose fma() is a separate multiply and add
 //    (the fma3<…> architectures, which fuse, are not used); so SSE2 (2 lanes), AVX2 (4) and
 //    AVX-512 (8) execute the same IEEE operations in the same order;
 //  * every xsimd function used (exp, expm1, log, pow, tanh, sqrt) is element-wise: its
@@ -47,9 +47,12 @@ template <>
 struct ArchOf<Avx2Tag> {
   using type = xsimd::avx2;
 };
+// avx512dq: its double <-> int64 conversions are native (avx512f emulates them lane by lane).
+// The unit is compiled with -mavx512bw too: xsimd 8.1 declares the avx512cd/dq registers only
+// then. (Its avx512bw architecture itself does not compile without optimisation.)
 template <>
 struct ArchOf<Avx512Tag> {
-  using type = xsimd::avx512bw;
+  using type = xsimd::avx512dq;
 };
 
 // One vector of lanes of target Tag.
