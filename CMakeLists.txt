@@ -62,12 +62,18 @@ endfunction()
 # *_avx512.cpp with their target's instruction sets; the target is chosen at run time
 # (plants/include/armtune/plants/lanes/simd_target.hpp). Same bits on every target.
 file(GLOB_RECURSE armtune_lane_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/src/lanes/*.cpp)
+# The per-target units are optimised in the debug preset too: unoptimised, they would
+# emit xsimd's inline helpers that are not templated on the target (constants, bit casts) as
+# weak symbols, which the linker could hand to another target's caller (tests/lanes_symbols.sh).
 foreach(src ${armtune_lane_srcs})
   set(opts -ffp-contract=off)
+  if(src MATCHES "_(sse2|avx2|avx512)\\.cpp$")
+    list(APPEND opts $<$<CONFIG:Debug>:-O2> -Wno-maybe-uninitialized)  # GCC 12: false positives in xsimd
+  endif()
   if(src MATCHES "_avx2\\.cpp$")
     list(APPEND opts -mavx2)
   elseif(src MATCHES "_avx512\\.cpp$")
-    list(APPEND opts -mavx512f -mavx512cd -mavx512dq -mavx512bw -Wno-uninitialized -Wno-maybe-uninitialized)  # GCC 12: false positives in the AVX-512 intrinsics
+    list(APPEND opts -mavx512f -mavx512cd -mavx512dq -mavx512bw -Wno-uninitialized)  # GCC 12: false positives in the AVX-512 intrinsics
   endif()
   set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS "${opts}")
 endforeach()
