@@ -1,25 +1,20 @@
-// LaneBatch (lane_batch.hpp): the lane-invariant scenario, the vectors of lanes, loading and
-// collecting runs; the per-tick work is in the per-target kernels (loop_impl.hpp).
+// LaneBatch (lane_batch.hpp): loading, running and collecting lanes; the storage is in
+// loop_data.cpp, the per-tick work in the per-target kernels (loop_impl.hpp).
 #include "armtune/toolkit/lanes/lane_batch.hpp"
 
 #include <climits>
 #include <cmath>
-#include <random>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
-#include "armtune/plants/lanes/lane_arm.hpp"
-#include "armtune/plants/lanes/lane_dynamics.hpp"
-#include "armtune/plants/lanes/lane_plant.hpp"
-#include "armtune/toolkit/cost_terms.hpp"
 #include "armtune/toolkit/lanes/lane_laws.hpp"
+#include "loop_data.hpp"
 #include "loop_tables.hpp"
 
 namespace armtune::lanes {
 
 namespace {
-
-std::vector<double> values(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 // ClosedLoop's wording of a state bound.
 std::string joint_reason(const char* what, int i, double value, double limit) {
@@ -42,81 +37,12 @@ struct Ended {
   double value = 0.0, limit = 0.0;
 };
 
-// One vector of lanes: its state slots, workspaces and bookkeeping.
-struct Group {
-  LaneBuffer state;
-  DynamicsWork dynamics;
-  LanePlantWork plant;
-  std::vector<long> tick;
-  std::vector<int> loaded;
-  std::vector<StopRecord> stop;
-  long group_tick = 0;
-  GroupView view;
-  Group(const LoopView& loop, int width);
-};
-
-Group::Group(const LoopView& L, int width)
-    : dynamics(L.n, width), plant(L.n, width), tick(width, 0), loaded(width, 0), stop(width) {
-  const std::size_t n = static_cast<std::size_t>(L.n), S = static_cast<std::size_t>(L.law.sections);
-  const std::size_t m = static_cast<std::size_t>(L.law.nodes);
-  SlotPlan plan;
-  const std::size_t params = plan.take(static_cast<std::size_t>(L.law.slots));
-  double* GroupView::*per_joint[] = {&GroupView::q,         &GroupView::dq,
-                                     &GroupView::q_meas,    &GroupView::dq_meas,
-                                     &GroupView::q_d,       &GroupView::dq_d,
-                                     &GroupView::ddq_d,     &GroupView::tau_cmd,
-                                     &GroupView::tau,       &GroupView::e,
-                                     &GroupView::a,         &GroupView::s,
-                                     &GroupView::v_ref,     &GroupView::z,
-                                     &GroupView::v,         &GroupView::u,
-                                     &GroupView::du,        &GroupView::sig,
-                                     &GroupView::rate,      &GroupView::int_ss,
-                                     &GroupView::tv,        &GroupView::prev_tau,
-                                     &GroupView::overshoot, &GroupView::committed,
-                                     &GroupView::pending,   &GroupView::recovery_band};
-  std::vector<std::size_t> joint_slots;
-  for (std::size_t i = 0; i < std::size(per_joint); ++i) joint_slots.push_back(plan.take(n));
-  const std::size_t x = plan.take(S * n), prev = plan.take(S * n), weights = plan.take(m * n), hidden = plan.take(m);
-  const std::size_t delay = plan.take(static_cast<std::size_t>(L.delay + 1) * n);
-  const std::size_t pre = plan.take(static_cast<std::size_t>(L.impacts) * n);
-  double* GroupView::*singles[] = {&GroupView::next_impact, &GroupView::segment, &GroupView::time,
-                                   &GroupView::step,        &GroupView::bound,   &GroupView::mask};
-  std::vector<std::size_t> single_slots;
-  for (std::size_t i = 0; i < std::size(singles); ++i) single_slots.push_back(plan.take(1));
-  const std::size_t scratch = plan.take(8);
-  const std::size_t waves = static_cast<std::size_t>(L.ref_waves);
-  const std::size_t ref_sin = plan.take(waves), ref_cos = plan.take(waves);
-  state = LaneBuffer(plan.used(), width);
-  view.params = state.slot(params);
-  for (std::size_t i = 0; i < std::size(per_joint); ++i) view.*per_joint[i] = state.slot(joint_slots[i]);
-  for (std::size_t i = 0; i < std::size(singles); ++i) view.*singles[i] = state.slot(single_slots[i]);
-  view.x = state.slot(x);
-  view.prev = state.slot(prev);
-  view.weights = state.slot(weights);
-  view.hidden = state.slot(hidden);
-  view.delay = state.slot(delay);
-  view.pre_level = state.slot(pre);
-  view.scratch = state.slot(scratch);
-  view.ref_sin = state.slot(ref_sin);
-  view.ref_cos = state.slot(ref_cos);
-  view.dyn = dynamics.view();
-  view.plant = plant.view();
-  view.tick = tick.data();
-  view.loaded = loaded.data();
-  view.stop = stop.data();
-  view.group_tick = &group_tick;
-}
-
 struct LaneBatch::Impl {
+  template <class... Args>
+  explicit Impl(Args&&... args) : data(std::forward<Args>(args)...) {}
+  LoopData data;
   const LoopKernels* kernels = nullptr;
   int width = 0;
-  LoopView loop;
-  LaneArm nominal;
-  std::unique_ptr<LanePlantModel> plant;
-  std::vector<double> ref_offset, ref_amplitude, ref_omega, ref_phase, e0, de0, effort, noise, rate_bound;
-  std::vector<double> impact_times, abs_e0, sign_e0, settle_band, ref_wave_omega, ref_wave_phase;
-  std::vector<int> ref_wave_of;
-  double penalty = 0.0;
   std::vector<std::unique_ptr<Group>> groups;
   std::vector<Ended> ended;
   std::vector<char> has_result;
@@ -130,96 +56,14 @@ struct LaneBatch::Impl {
 LaneBatch::LaneBatch(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario,
                      const PlantSettings& plant, const MetricsSettings& metrics, const CostSettings& cost,
                      const ControllerSpec& prototype, const LaneOptions& options)
-    : impl_(std::make_unique<Impl>()),
-      target_(options.target.empty() ? best_simd_target() : parse_simd_target(options.target)) {
+    : target_(options.target.empty() ? best_simd_target() : parse_simd_target(options.target)) {
+  if (options.lanes < 0) throw std::invalid_argument("lanes: must be >= 0 (0 = one vector)");
+  impl_ =
+      std::make_unique<Impl>(nominal, true_model, scenario, plant, metrics, cost, prototype, options.bound_check_ticks);
   Impl& I = *impl_;
   I.kernels = &for_target(target_, kLoopSse2, kLoopAvx2, kLoopAvx512);
   I.width = I.kernels->width;
-  if (plant.kind != "analytic")
-    throw std::invalid_argument("lanes: plant.kind = \"" + plant.kind +
-                                "\": the lane kernel simulates the analytic plant; the ODE plant runs on the scalar "
-                                "path only (lanes = 1)");
-  if (!(cost.penalty >= cost.ceiling && cost.ceiling > 0))
-    throw std::invalid_argument("cost: need 0 < ceiling <= penalty");
-  if (options.lanes < 0) throw std::invalid_argument("lanes: must be >= 0 (0 = one vector)");
-  if (options.bound_check_ticks < 1) throw std::invalid_argument("lanes: bound_check_ticks must be >= 1");
-  const int n = nominal.dof();
-  const double Tc = scenario.control_period;
-  CostAccumulator(n, Tc, metrics, cost.weights);  // validates the metrics settings and weights
-  LoopView& L = I.loop;
-  L.n = n;
-  L.period = Tc;
-  L.ticks = std::lround(scenario.horizon / Tc);
-  I.nominal = lane_arm(nominal);
-  L.nominal = I.nominal.view();
-  I.plant = std::make_unique<LanePlantModel>(true_model, scenario.loads, plant, Tc);
-  L.plant = I.plant->view();
-  L.law = law_layout(prototype, n, Tc);
-  const Reference& ref = scenario.reference;
-  I.ref_offset = values(ref.offset());
-  for (const SineComponent& c : ref.components())
-    for (int i = 0; i < n; ++i) {
-      I.ref_amplitude.push_back(c.amplitude[i]);
-      I.ref_omega.push_back(c.omega[i]);
-      I.ref_phase.push_back(c.phase[i]);
-    }
-  L.components = static_cast<int>(ref.components().size());
-  L.ref_offset = I.ref_offset.data();
-  L.ref_amplitude = I.ref_amplitude.data();
-  L.ref_omega = I.ref_omega.data();
-  L.ref_phase = I.ref_phase.data();
-  group_waves(I.ref_omega, I.ref_phase, I.ref_wave_omega, I.ref_wave_phase, I.ref_wave_of);
-  L.ref_waves = static_cast<int>(I.ref_wave_omega.size());
-  L.ref_wave_omega = I.ref_wave_omega.data();
-  L.ref_wave_phase = I.ref_wave_phase.data();
-  L.ref_wave_of = I.ref_wave_of.data();
-  I.e0 = values(scenario.initial_error);
-  I.de0 = values(scenario.initial_rate_error);
-  L.initial_error = I.e0.data();
-  L.initial_rate_error = I.de0.data();
-  const PracticalEffects& pe = scenario.practical;
-  L.saturation = pe.saturation;
-  I.effort = values(true_model.effort_limit);
-  L.effort_limit = I.effort.data();
-  L.delay = pe.delay_ticks;
-  L.noise_q_std = pe.noise_q_std;
-  L.noise_dq_std = pe.noise_dq_std;
-  if (pe.noise_q_std > 0.0 || pe.noise_dq_std > 0.0) {
-    // ClosedLoop's stream: seeded by the scenario, q then dq per joint, tick after tick; shared
-    // by the lanes (it depends on the tick only).
-    std::mt19937_64 rng(scenario.noise_seed);
-    std::normal_distribution<double> normal(0.0, 1.0);
-    I.noise.resize(static_cast<std::size_t>(L.ticks) * 2 * static_cast<std::size_t>(n));
-    for (double& v : I.noise) v = normal(rng);
-    L.noise = I.noise.data();
-  }
-  L.max_abs_error = scenario.max_abs_error;
-  I.rate_bound = values(scenario.max_rate_factor * true_model.velocity_limit);
-  L.rate_bound = I.rate_bound.data();
-  L.w_ss = cost.weights.w_ss;
-  L.w_tv = cost.weights.w_tv;
-  L.w_os = cost.weights.w_os;
-  L.w_ts = cost.weights.w_ts;
-  L.ceiling = cost.ceiling;
-  I.penalty = cost.penalty;
-  L.bound_check_ticks = options.bound_check_ticks;
-  L.t_ss = metrics.t_ss;
-  L.eps = kSampleTimeTolerance * Tc;
-  L.settling_floor = metrics.settling_floor;
-  L.recovery_band_factor = metrics.recovery_band_factor;
-  L.pre_impact_window = metrics.pre_impact_window;
-  I.impact_times = metrics.impact_times;
-  L.impacts = static_cast<int>(I.impact_times.size());
-  L.impact_times = I.impact_times.data();
-  for (int i = 0; i < n; ++i) {  // CostAccumulator::reset's bands from e(0)
-    const double e = I.e0[static_cast<std::size_t>(i)];
-    I.abs_e0.push_back(std::abs(e));
-    I.sign_e0.push_back(e > 0.0 ? 1.0 : -1.0);
-    I.settle_band.push_back(std::max(metrics.settling_fraction * std::abs(e), metrics.settling_floor));
-  }
-  L.abs_e0 = I.abs_e0.data();
-  L.sign_e0 = I.sign_e0.data();
-  L.settle_band = I.settle_band.data();
+  const LoopView& L = I.data.view;
   const int requested = options.lanes == 0 ? I.width : options.lanes;
   const int count = (requested + I.width - 1) / I.width;
   for (int g = 0; g < count; ++g) I.groups.push_back(std::make_unique<Group>(L, I.width));
@@ -230,7 +74,7 @@ LaneBatch::LaneBatch(const ArmModel& nominal, const ArmModel& true_model, const 
   // Idle lanes run the prototype, so that they compute finite values until refilled.
   for (int l = 0; l < W; ++l) {
     Group& g = I.group_of(l);
-    write_lane_parameters(prototype, L.law, Tc, g.view.params, I.width, l % I.width);
+    write_lane_parameters(prototype, L.law, L.period, g.view.params, I.width, l % I.width);
     g.view.bound[l % I.width] = std::numeric_limits<double>::infinity();
     I.kernels->setup(L, g.view, l % I.width);
   }
@@ -240,7 +84,7 @@ LaneBatch::~LaneBatch() = default;
 
 int LaneBatch::lanes() const { return static_cast<int>(impl_->groups.size()) * impl_->width; }
 
-long LaneBatch::ticks() const { return impl_->loop.ticks; }
+long LaneBatch::ticks() const { return impl_->data.view.ticks; }
 
 bool LaneBatch::busy(int lane) const {
   if (lane < 0 || lane >= lanes()) throw std::out_of_range("LaneBatch: lane out of range");
@@ -259,13 +103,14 @@ void LaneBatch::load(int lane, const ControllerSpec& spec, double bound) {
   Impl& I = *impl_;
   Group& g = I.group_of(lane);
   const int l = lane % I.width;
-  write_lane_parameters(spec, I.loop.law, I.loop.period, g.view.params, I.width, l);
+  write_lane_parameters(spec, I.data.view.law, I.data.view.period, g.view.params, I.width, l);
   g.view.bound[l] = bound;
-  I.kernels->setup(I.loop, g.view, l);
+  I.kernels->setup(I.data.view, g.view, l);
   g.loaded[static_cast<std::size_t>(l)] = 1;
 }
 
 void LaneBatch::Impl::capture(int lane) {
+  const LoopView& loop = data.view;
   Group& g = group_of(lane);
   const int l = lane % width;
   Ended& e = ended[static_cast<std::size_t>(lane)];
@@ -296,7 +141,7 @@ const std::vector<int>& LaneBatch::advance() {
     for (int l = 0; l < I.width; ++l) running += g.loaded[static_cast<std::size_t>(l)];
     if (running == 0) continue;
     const long before = g.group_tick;
-    I.kernels->run(I.loop, g.view, LONG_MAX);
+    I.kernels->run(I.data.view, g.view, LONG_MAX);
     const long ran = g.group_tick - before;
     lane_ticks_ += ran * I.width;
     busy_lane_ticks_ += ran * running;
@@ -311,6 +156,7 @@ const std::vector<int>& LaneBatch::advance() {
 }
 
 RunResult LaneBatch::Impl::result_of(const Ended& e) const {
+  const LoopView& loop = data.view;
   RunResult r;
   const StopRecord& s = e.record;
   r.ticks = s.ticks;
@@ -349,7 +195,7 @@ RunResult LaneBatch::Impl::result_of(const Ended& e) const {
       }
   }
   const double T = static_cast<double>(loop.ticks) * loop.period;
-  if (r.status == "diverged") r.J = penalty * (2.0 - r.t_stop / T);
+  if (r.status == "diverged") r.J = data.penalty * (2.0 - r.t_stop / T);
   if (r.status == "truncated") r.J = r.cost.J;
   return r;
 }

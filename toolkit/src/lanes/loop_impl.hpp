@@ -124,47 +124,102 @@ void lane_setup(const LoopView& L, const GroupView& g, int lane) {
   lane_restart<Tag>(L, g, lane);
 }
 
+namespace detail {
+
+// A tick's per-lane clock: t_k = k T_c of each lane's own tick k, its first plant step, whether it
+// is past its first tick and whether its lower bound is checked this tick.
+template <class Tag>
+struct Clock {
+  Vec<Tag> t, tick;
+  Mask<Vec<Tag>> started, check;
+};
+
+template <class Tag>
+Clock<Tag> clock_of(const LoopView& L, const GroupView& g) {
+  using B = Vec<Tag>;
+  constexpr int V = static_cast<int>(B::size);
+  alignas(64) double t_l[V], k_l[V], check_l[V];
+  for (int l = 0; l < V; ++l) {
+    const long k = g.tick[l];
+    k_l[l] = static_cast<double>(k);
+    t_l[l] = static_cast<double>(k) * L.period;
+    g.step[l] = static_cast<double>(k * L.plant.steps_per_tick);
+    check_l[l] = (k + 1) % L.bound_check_ticks == 0 ? 1.0 : 0.0;
+  }
+  Clock<Tag> c{B::load_aligned(t_l), B::load_aligned(k_l), {}, lanes_where<B>(check_l)};
+  c.started = c.tick > B(0.0);
+  return c;
+}
+
+// The reference at the lanes' times into g, and what the law measures: the true state, or with
+// sensor noise true + std · the scenario's normal stream at each lane's tick (into g.*_meas).
+template <class Tag>
+void reference_and_measurement(const LoopView& L, const GroupView& g, const Vec<Tag>& t, const double*& qm,
+                               const double*& dqm) {
+  using B = Vec<Tag>;
+  constexpr int V = static_cast<int>(B::size);
+  const int n = L.n;
+  reference_waves(L, g, t);
+  for (int i = 0; i < n; ++i) {
+    B q, dq, ddq;
+    reference_joint(L, g, i, q, dq, ddq);
+    store(g.q_d, i, q);
+    store(g.dq_d, i, dq);
+    store(g.ddq_d, i, ddq);
+  }
+  qm = g.q;
+  dqm = g.dq;
+  if (!L.noise) return;
+  for (int i = 0; i < n; ++i)
+    for (int l = 0; l < V; ++l) {
+      const double* row = L.noise + g.tick[l] * 2 * n;
+      g.q_meas[i * V + l] = g.q[i * V + l] + L.noise_q_std * row[2 * i];
+      g.dq_meas[i * V + l] = g.dq[i * V + l] + L.noise_dq_std * row[2 * i + 1];
+    }
+  qm = g.q_meas;
+  dqm = g.dq_meas;
+}
+
+// After the plant step: a non-finite state, then |e| and |dq| bounds (ClosedLoop's order) for the
+// lanes not stopped yet; returns the lanes that stop.
+template <class Tag>
+Mask<Vec<Tag>> state_checks(const LoopView& L, const GroupView& g, const Mask<Vec<Tag>>& done, int& stopped) {
+  using B = Vec<Tag>;
+  Mask<B> state_ok = B(0.0) == B(0.0), inside = state_ok;
+  for (int i = 0; i < L.n; ++i) {
+    const B q = load<B>(g.q, i), dq = load<B>(g.dq, i);
+    state_ok = state_ok && finite(q) && finite(dq);
+    inside =
+        inside && !(xsimd::abs(q - load<B>(g.q_d, i)) > B(L.max_abs_error)) && !(xsimd::abs(dq) > B(L.rate_bound[i]));
+  }
+  const Mask<B> bad_state = !done && !state_ok, out = !done && state_ok && !inside;
+  if (xsimd::any(bad_state || out)) {
+    B terms[5];
+    cost_weighted<Tag>(L, g, false, terms);
+    stopped += record_stops<Tag>(g, bad_state, kNonFiniteState, terms, 1);
+    stopped += record_stops<Tag>(g, out, kStateBound, terms, 1);
+  }
+  return bad_state || out;
+}
+
+}  // namespace detail
+
+// One tick is ClosedLoop::run's loop body for every lane at once (method.md §4): reference,
+// measurement, law, delay and saturation, the torque check, the cost (method.md §6) and its
+// bound checks, the plant step, the state checks, the horizon.
 template <class Tag>
 int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
   using B = Vec<Tag>;
   using detail::Mask;
   constexpr int V = static_cast<int>(B::size);
-  const int n = L.n;
   for (long it = 0; it < max_ticks; ++it) {
-    alignas(64) double t_l[V], k_l[V], step_l[V], check_l[V];
-    for (int l = 0; l < V; ++l) {
-      const long k = g.tick[l];
-      k_l[l] = static_cast<double>(k);
-      t_l[l] = static_cast<double>(k) * L.period;
-      step_l[l] = static_cast<double>(k * L.plant.steps_per_tick);
-      check_l[l] = (k + 1) % L.bound_check_ticks == 0 ? 1.0 : 0.0;
-    }
-    const B t = B::load_aligned(t_l), lane_tick = B::load_aligned(k_l);
-    const Mask<B> started = lane_tick > B(0.0), check = detail::lanes_where<B>(check_l);
-    for (int l = 0; l < V; ++l) g.step[l] = step_l[l];
-    detail::reference_waves(L, g, t);
-    for (int i = 0; i < n; ++i) {
-      B q, dq, ddq;
-      detail::reference_joint(L, g, i, q, dq, ddq);
-      store(g.q_d, i, q);
-      store(g.dq_d, i, dq);
-      store(g.ddq_d, i, ddq);
-    }
-    const double *qm = g.q, *dqm = g.dq;
-    if (L.noise) {  // measured = true + std · the scenario's normal stream at the lane's tick
-      for (int i = 0; i < n; ++i)
-        for (int l = 0; l < V; ++l) {
-          const double* row = L.noise + g.tick[l] * 2 * n;
-          g.q_meas[i * V + l] = g.q[i * V + l] + L.noise_q_std * row[2 * i];
-          g.dq_meas[i * V + l] = g.dq[i * V + l] + L.noise_dq_std * row[2 * i + 1];
-        }
-      qm = g.q_meas;
-      dqm = g.dq_meas;
-    }
-    detail::law_tick<Tag>(L, g, qm, dqm, started);
-    detail::apply_practical_effects<Tag>(L, g, lane_tick);
+    const detail::Clock<Tag> c = detail::clock_of<Tag>(L, g);
+    const double *qm, *dqm;
+    detail::reference_and_measurement<Tag>(L, g, c.t, qm, dqm);
+    detail::law_tick<Tag>(L, g, qm, dqm, c.started);
+    detail::apply_practical_effects<Tag>(L, g, c.tick);
     Mask<B> torque_ok = B(0.0) == B(0.0);
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < L.n; ++i) {
       store(g.e, i, load<B>(g.q, i) - load<B>(g.q_d, i));
       torque_ok = torque_ok && finite(load<B>(g.tau, i));
     }
@@ -174,34 +229,21 @@ int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
       detail::cost_weighted<Tag>(L, g, false, terms);
       stopped += detail::record_stops<Tag>(g, !torque_ok, kNonFiniteTorque, terms, 0);
     }
-    detail::cost_add<Tag>(L, g, t, started);
+    detail::cost_add<Tag>(L, g, c.t, c.started);
     Mask<B> done = !torque_ok;
-    if (xsimd::any(check)) {
+    if (xsimd::any(c.check)) {
       detail::cost_weighted<Tag>(L, g, false, terms);
-      const Mask<B> ceiling = check && !done && terms[0] > B(L.ceiling);
-      const Mask<B> bound = check && !done && !ceiling && terms[0] > load<B>(g.bound, 0);
+      const Mask<B> ceiling = c.check && !done && terms[0] > B(L.ceiling);
+      const Mask<B> bound = c.check && !done && !ceiling && terms[0] > load<B>(g.bound, 0);
       stopped += detail::record_stops<Tag>(g, ceiling, kCeiling, terms, 1);
       stopped += detail::record_stops<Tag>(g, bound, kBound, terms, 1);
       done = done || ceiling || bound;
     }
     lane_plant_advance<Tag>(L.plant, g.plant, g.q, g.dq, g.tau, g.step);
-    Mask<B> state_ok = torque_ok, inside = torque_ok;
-    for (int i = 0; i < n; ++i) {
-      const B q = load<B>(g.q, i), dq = load<B>(g.dq, i);
-      state_ok = state_ok && finite(q) && finite(dq);
-      inside =
-          inside && !(xsimd::abs(q - load<B>(g.q_d, i)) > B(L.max_abs_error)) && !(xsimd::abs(dq) > B(L.rate_bound[i]));
-    }
-    const Mask<B> bad_state = !done && !state_ok, out = !done && state_ok && !inside;
-    if (xsimd::any(bad_state || out)) {
-      detail::cost_weighted<Tag>(L, g, false, terms);
-      stopped += detail::record_stops<Tag>(g, bad_state, kNonFiniteState, terms, 1);
-      stopped += detail::record_stops<Tag>(g, out, kStateBound, terms, 1);
-    }
-    done = done || bad_state || out;
+    done = done || detail::state_checks<Tag>(L, g, done, stopped);
     for (int l = 0; l < V; ++l) ++g.tick[l];
     ++*g.group_tick;
-    const Mask<B> finished = !done && B::load_aligned(k_l) + B(1.0) == B(static_cast<double>(L.ticks));
+    const Mask<B> finished = !done && c.tick + B(1.0) == B(static_cast<double>(L.ticks));
     if (xsimd::any(finished)) {
       detail::cost_weighted<Tag>(L, g, true, terms);
       stopped += detail::record_stops<Tag>(g, finished, kFinished, terms, 0);
