@@ -16,10 +16,13 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <variant>
 #include <vector>
 
+#include "armtune/config/document.hpp"
 #include "armtune/toolkit/lanes/lane_batch.hpp"
 #include "armtune/toolkit/parameter_space.hpp"
+#include "armtune/toolkit/readers/parameter_space_reader.hpp"
 #include "bench_support.hpp"
 
 namespace armtune::bench {
@@ -35,10 +38,11 @@ const std::vector<ControllerSpec>& near_hand_set() {
     std::uniform_real_distribution<double> f(0.8, 1.2);
     std::vector<ControllerSpec> out;
     for (int k = 0; k < kThetas; ++k) {
-      ControllerSpec s = x.controllers.at("rbf-iitsmc");
-      for (Eigen::VectorXd* v : {&s.kp, &s.ki, &s.eta, &s.rbf.gamma})
+      ControllerSpec s = x.controllers.at(Law::rbf_iitsmc);
+      RbfIitsmcParams& p = std::get<RbfIitsmcParams>(s.params);
+      for (Eigen::VectorXd* v : {&p.kp, &p.ki, &p.eta, &p.gamma})
         for (Eigen::Index i = 0; i < v->size(); ++i) (*v)[i] *= f(rng);
-      s.mu *= f(rng) * 0.1 + 0.9;
+      p.mu *= f(rng) * 0.1 + 0.9;
       out.push_back(s);
     }
     return out;
@@ -48,8 +52,8 @@ const std::vector<ControllerSpec>& near_hand_set() {
 
 bool all_ok(benchmark::State& state, const std::vector<RunResult>& results) {
   for (const RunResult& r : results)
-    if (r.status != "ok") {
-      state.SkipWithError(("a run ended " + r.status + ": " + r.reason).c_str());
+    if (!r.ok()) {
+      state.SkipWithError((std::string("a run ended ") + run_status_to_string(r.status) + ": " + r.reason).c_str());
       return false;
     }
   return true;
@@ -88,15 +92,14 @@ void BM_lanes(benchmark::State& state, lanes::SimdTarget target, int lanes) {
 void BM_idle(benchmark::State& state, bool refill) {
   const Experiment& x = paper_experiment("analytic", Integrator::ode3);
   static const std::vector<ControllerSpec> specs = [&x] {
-    const ParameterSpace space =
-        read_parameter_space(x.doc->root().child("tuning"), "rbf-iitsmc", x.nominal.dof());
+    const ParameterSpace space = read_parameter_space(x.doc->root().child("tuning"), Law::rbf_iitsmc, x.nominal.dof());
     std::mt19937_64 rng(17);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::vector<ControllerSpec> out;
     for (int k = 0; k < 60; ++k) {
       std::vector<double> theta(space.dimension());
       for (double& v : theta) v = u(rng);
-      ControllerSpec s = x.controllers.at("rbf-iitsmc");
+      ControllerSpec s = x.controllers.at(Law::rbf_iitsmc);
       space.apply(theta.data(), s);
       out.push_back(s);
     }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -13,6 +14,7 @@
 #include "armtune/toolkit/closed_loop.hpp"
 #include "armtune/toolkit/experiment.hpp"
 #include "armtune/toolkit/lanes/lane_batch.hpp"
+#include "armtune/toolkit/readers/experiment_reader.hpp"
 
 namespace armtune::test {
 
@@ -62,6 +64,46 @@ inline void expect_agrees(const RunResult& lane, const RunResult& scalar, double
   EXPECT_LE(rel_diff(lane.cost.J_tv, scalar.cost.J_tv), tol) << "J_tv";
   EXPECT_LE(rel_diff(lane.cost.J_os, scalar.cost.J_os), tol) << "J_os";
   EXPECT_LE(rel_diff(lane.cost.J_ts, scalar.cost.J_ts), tol) << "J_ts";
+}
+
+// Whether the batched run agrees with the scalar one to `tol` in every respect expect_agrees checks.
+inline bool agrees(const RunResult& lane, const RunResult& scalar, double tol = 1e-9) {
+  return lane.status == scalar.status && lane.reason == scalar.reason && lane.ticks == scalar.ticks &&
+         rel_diff(lane.J, scalar.J) <= tol && rel_diff(lane.cost.J, scalar.cost.J) <= tol &&
+         rel_diff(lane.cost.J_ss, scalar.cost.J_ss) <= tol && rel_diff(lane.cost.J_tv, scalar.cost.J_tv) <= tol &&
+         rel_diff(lane.cost.J_os, scalar.cost.J_os) <= tol && rel_diff(lane.cost.J_ts, scalar.cost.J_ts) <= tol;
+}
+
+// The scenario's own conditioning for `spec`: the largest relative change of the scalar path's J
+// or cost.J when one entry of e(0) moves by one ulp either way.
+inline double scalar_spread(const Experiment& x, const ControllerSpec& spec,
+                            double bound = std::numeric_limits<double>::infinity()) {
+  const RunResult r = scalar_run(x, spec, bound);
+  double spread = 0.0;
+  for (Eigen::Index i = 0; i < x.scenario.initial_error.size(); ++i)
+    for (double dir : {-1.0, 1.0}) {
+      Experiment y = x;
+      y.scenario.initial_error[i] = std::nextafter(x.scenario.initial_error[i], dir * 1e9);
+      const RunResult p = scalar_run(y, spec, bound);
+      spread = std::max({spread, rel_diff(p.J, r.J), rel_diff(p.cost.J, r.cost.J)});
+    }
+  return spread;
+}
+
+// Agreement to 1e-9 (expect_agrees), or, where the loop is chaotic — one ulp of e(0) moves the
+// scalar path's own J by more than 1e-10 —, the same status with J and cost.J within 10× that
+// spread (no two implementations that round differently can do better). Returns whether the
+// case was well conditioned.
+inline bool expect_agrees_within_conditioning(const Experiment& x, const ControllerSpec& spec, const RunResult& lane,
+                                              const RunResult& scalar,
+                                              double bound = std::numeric_limits<double>::infinity()) {
+  if (agrees(lane, scalar)) return true;
+  const double spread = scalar_spread(x, spec, bound);
+  EXPECT_GT(spread, 1e-10) << "a well-conditioned case must agree to 1e-9: J " << lane.J << " vs " << scalar.J;
+  EXPECT_EQ(lane.status, scalar.status);
+  EXPECT_LE(rel_diff(lane.J, scalar.J), 10.0 * spread);
+  EXPECT_LE(rel_diff(lane.cost.J, scalar.cost.J), 10.0 * spread);
+  return false;
 }
 
 // Two results of the lane kernel carry the same bits.

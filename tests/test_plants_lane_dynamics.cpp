@@ -1,4 +1,4 @@
-// The lane-batched dynamics and plant (plants/lanes, method.md §1, §4) against the scalar
+// The lane-batched dynamics and plant (plants/lanes, method.md §1.5–1.10) against the scalar
 // implementation of dynamics.cpp / analytic_plant.cpp (a different Newton–Euler recursion and
 // DH frames instead of joint placements), on the UR3 and random arms of 1, 2, 3, 5 and 7 links,
 // for every SIMD target this CPU runs; and the exactness the closed loop relies on: a lane's

@@ -9,7 +9,9 @@
 #include <thread>
 
 #include "alloc_counter.hpp"
+#include "armtune/config/document.hpp"
 #include "armtune/toolkit/parameter_space.hpp"
+#include "armtune/toolkit/readers/parameter_space_reader.hpp"
 #include "lanes_support.hpp"
 
 namespace armtune {
@@ -32,14 +34,14 @@ const Experiment& experiment() {
 // k random θ of the paper's tuning space.
 std::vector<ControllerSpec> random_specs(int k, unsigned seed) {
   const Experiment& x = experiment();
-  const ParameterSpace space = read_parameter_space(x.doc->root().child("tuning"), "rbf-iitsmc", x.nominal.dof());
+  const ParameterSpace space = read_parameter_space(x.doc->root().child("tuning"), Law::rbf_iitsmc, x.nominal.dof());
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<ControllerSpec> out;
   for (int i = 0; i < k; ++i) {
     std::vector<double> theta(space.dimension());
     for (double& v : theta) v = u(gen);
-    ControllerSpec s = x.controllers.at("rbf-iitsmc");
+    ControllerSpec s = x.controllers.at(Law::rbf_iitsmc);
     space.apply(theta.data(), s);
     out.push_back(s);
   }
@@ -55,9 +57,9 @@ LaneOptions on(lanes::SimdTarget target, int lanes) {
 
 TEST(LanesExactness, SameThetaSameBitsInAnyLaneBesideAnyNeighboursAtAnyWidthAndTarget) {
   const Experiment& x = experiment();
-  const ControllerSpec& theta = x.controllers.at("rbf-iitsmc");
+  const ControllerSpec& theta = x.controllers.at(Law::rbf_iitsmc);
   const RunResult reference = lane_runs(x, {theta}, {}, on(lanes::SimdTarget::sse2, 1)).front();
-  EXPECT_EQ(reference.status, "ok");
+  EXPECT_TRUE(reference.ok());
   unsigned seed = 1;
   for (lanes::SimdTarget target : lanes::supported_simd_targets()) {
     const int width = lanes::simd_target_width(target);
@@ -89,7 +91,7 @@ TEST(LanesExactness, RefillingWavesAloneAndThreadsGiveTheSameBits) {
     SCOPED_TRACE("theta " + std::to_string(k));
     expect_identical(refilled[k], waves[k]);
     expect_identical(refilled[k], lane_runs(x, {specs[k]}, {bounds[k]}).front());
-    early += refilled[k].status != "ok" ? 1 : 0;
+    early += refilled[k].ok() ? 0 : 1;
     if (refilled[k].truncated()) {
       EXPECT_GT(refilled[k].J, bounds[k]);
     }
@@ -141,9 +143,9 @@ TEST(LanesExactness, TheTickLoopDoesNotAllocate) {
 
 TEST(LanesExactness, RefusesWhatItDoesNotSimulate) {
   const Experiment& x = experiment();
-  const ControllerSpec& spec = x.controllers.at("rbf-iitsmc");
+  const ControllerSpec& spec = x.controllers.at(Law::rbf_iitsmc);
   ControllerSpec gl = spec;
-  gl.fractional.method = "grunwald_letnikov";
+  std::get<RbfIitsmcParams>(gl.params).fractional.method = "grunwald_letnikov";
   try {
     LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, gl);
     ADD_FAILURE() << "Grünwald–Letnikov accepted";
@@ -151,7 +153,7 @@ TEST(LanesExactness, RefusesWhatItDoesNotSimulate) {
     EXPECT_NE(std::string(e.what()).find("scalar path only"), std::string::npos) << e.what();
   }
   PlantSettings ode = x.plant;
-  ode.kind = "ode";
+  ode.kind = PlantKind::ode;
   EXPECT_THROW(LaneBatch(x.nominal, x.true_model, x.scenario, ode, x.metrics, x.cost, spec), std::invalid_argument);
   LaneOptions bad;
   bad.target = "avx3";
@@ -162,11 +164,11 @@ TEST(LanesExactness, RefusesWhatItDoesNotSimulate) {
   batch.load(0, spec);
   EXPECT_THROW(batch.load(0, spec), std::invalid_argument) << "busy lane";
   ControllerSpec other = spec;
-  other.rbf.nodes = 5;
+  std::get<RbfIitsmcParams>(other.params).rbf.nodes = 5;
   EXPECT_THROW(batch.load(1, other), std::invalid_argument) << "another RBF shape";
-  EXPECT_THROW(batch.load(1, x.controllers.at("itsmc")), std::invalid_argument) << "another law";
+  EXPECT_THROW(batch.load(1, x.controllers.at(Law::itsmc)), std::invalid_argument) << "another law";
   ControllerSpec invalid = spec;
-  invalid.mu = 1.5;
+  std::get<RbfIitsmcParams>(invalid.params).mu = 1.5;
   EXPECT_THROW(batch.load(1, invalid), std::invalid_argument);
   EXPECT_STREQ(batch.target_name(), lanes::simd_target_name(lanes::best_simd_target()));
 }

@@ -3,7 +3,15 @@
 #include <cmath>
 #include <sstream>
 
+#include "armtune/config/enum_names.hpp"
+
 namespace armtune {
+
+const char* run_status_to_string(RunStatus status) {
+  static constexpr EnumName<RunStatus> kNames[] = {
+      {RunStatus::ok, "ok"}, {RunStatus::diverged, "diverged"}, {RunStatus::truncated, "truncated"}};
+  return enum_to_string(kNames, status);
+}
 
 namespace {
 std::string joint_reason(const char* what, Eigen::Index i, double value, double limit) {
@@ -32,6 +40,27 @@ ClosedLoop::ClosedLoop(const ArmModel& nominal, const ArmModel& true_model, cons
     throw std::invalid_argument("cost: need 0 < ceiling <= penalty");
 }
 
+// method.md §4.3: a state with |e_i| = |q_i − q_d,i| beyond scenario.max_abs_error, or |dq_i|
+// beyond max_rate_factor × the velocity limit, ends the run as diverged (q_d_: the reference at
+// the time of q).
+bool ClosedLoop::out_of_bounds(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, const Eigen::VectorXd& rate_bound,
+                               RunResult& r) const {
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double ei = std::abs(q[i] - q_d_[i]);
+    if (ei > scenario_.max_abs_error) {
+      r.status = RunStatus::diverged;
+      r.reason = joint_reason("|e|", i, ei, scenario_.max_abs_error);
+      return true;
+    }
+    if (std::abs(dq[i]) > rate_bound[i]) {
+      r.status = RunStatus::diverged;
+      r.reason = joint_reason("|dq|", i, std::abs(dq[i]), rate_bound[i]);
+      return true;
+    }
+  }
+  return false;
+}
+
 RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options) {
   const int n = nominal_.dof();
   const double Tc = scenario_.control_period;
@@ -46,7 +75,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     const Eigen::Index rows = (ticks_ + dec - 1) / dec;
     r.trace.t.reserve(static_cast<std::size_t>(rows));
     for (SampleMatrix* m : {&r.trace.q, &r.trace.dq, &r.trace.q_ref, &r.trace.e, &r.trace.tau}) m->setZero(rows, n);
-    if (spec.law != "computed-torque") r.trace.s.setZero(rows, n);
+    if (law_has_surface(spec.law())) r.trace.s.setZero(rows, n);
   }
 
   // Initial state: q(0) = q_d(0) + e(0), dq(0) = dq_d(0) + ė(0).
@@ -69,6 +98,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     scenario_.reference.evaluate(t, q_d_, dq_d_, ddq_d_);
     const Eigen::VectorXd& q = plant_->q();
     const Eigen::VectorXd& dq = plant_->dq();
+    if (k > 0 && out_of_bounds(q, dq, rate_bound, r)) break;  // the state reached at t_k
     q_meas_ = q;
     dq_meas_ = dq;
     if (pe.noise_q_std > 0.0 || pe.noise_dq_std > 0.0) {
@@ -89,7 +119,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     if (pe.saturation) tau_ = tau_.cwiseMax(-true_.effort_limit).cwiseMin(true_.effort_limit);
     e_ = q - q_d_;
     if (!tau_.allFinite()) {
-      r.status = "diverged";
+      r.status = RunStatus::diverged;
       r.reason = "the controller produced a non-finite torque";
       break;
     }
@@ -113,13 +143,13 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     if ((k + 1) % options.bound_check_ticks == 0) {
       const double lower = accumulator_.lower_bound().J;
       if (lower > cost_.ceiling) {
-        r.status = "diverged";
+        r.status = RunStatus::diverged;
         r.reason = "cost passed the feasibility ceiling " + std::to_string(cost_.ceiling);
         ++k;
         break;
       }
       if (lower > options.bound) {
-        r.status = "truncated";
+        r.status = RunStatus::truncated;
         r.reason = "cost lower bound passed the given bound";
         ++k;
         break;
@@ -129,43 +159,30 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     const Eigen::VectorXd& qn = plant_->q();
     const Eigen::VectorXd& dqn = plant_->dq();
     if (!qn.allFinite() || !dqn.allFinite()) {
-      r.status = "diverged";
+      r.status = RunStatus::diverged;
       r.reason = "the plant state became non-finite";
       ++k;
       break;
     }
-    bool out = false;
-    for (int i = 0; i < n && !out; ++i) {
-      const double ei = std::abs(qn[i] - q_d_[i]);
-      if (ei > scenario_.max_abs_error) {
-        r.status = "diverged";
-        r.reason = joint_reason("|e|", i, ei, scenario_.max_abs_error);
-        out = true;
-      } else if (std::abs(dqn[i]) > rate_bound[i]) {
-        r.status = "diverged";
-        r.reason = joint_reason("|dq|", i, std::abs(dqn[i]), rate_bound[i]);
-        out = true;
-      }
-    }
-    if (out) {
-      ++k;
-      break;
-    }
+  }
+  if (k == ticks_ && r.ok()) {  // the state reached at the horizon T
+    scenario_.reference.evaluate(T, q_d_, dq_d_, ddq_d_);
+    out_of_bounds(plant_->q(), plant_->dq(), rate_bound, r);
   }
   r.ticks = k;
   r.t_stop = static_cast<double>(k) * Tc;
-  if (r.status == "ok") {
+  if (r.ok()) {
     r.cost = accumulator_.finish();
     r.J = r.cost.J;
     if (!(r.J <= cost_.ceiling)) {
-      r.status = "diverged";
+      r.status = RunStatus::diverged;
       r.reason = "cost passed the feasibility ceiling " + std::to_string(cost_.ceiling);
     }
   } else {
     r.cost = accumulator_.lower_bound();
   }
-  if (r.status == "diverged") r.J = cost_.penalty * (2.0 - r.t_stop / T);
-  if (r.status == "truncated") r.J = r.cost.J;
+  if (r.diverged()) r.J = cost_.penalty * (2.0 - r.t_stop / T);
+  if (r.truncated()) r.J = r.cost.J;
   if (options.record) {
     if (r.ticks < ticks_) {
       r.trace.e_full.conservativeResize(r.ticks, n);

@@ -1,4 +1,4 @@
-// Lane-batched dynamics (lane_dynamics.hpp, method.md §1): templates on the target tag, included
+// Lane-batched dynamics (lane_dynamics.hpp, method.md §1.1, §1.5–1.9): templates on the target tag, included
 // by the per-target translation units dynamics_<target>.cpp only.
 #pragma once
 

@@ -1,4 +1,4 @@
-// DH table → joint placements (lane_arm.hpp, method.md §1).
+// DH table → joint placements (lane_arm.hpp, method.md §1.1).
 #include "armtune/plants/lanes/lane_arm.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Lane-batched analytic plant (lane_plant.hpp, method.md §1): loads and the ode3 / RK4 steps,
+// Lane-batched analytic plant (lane_plant.hpp, method.md §1.3, §1.10): loads and the ode3 / RK4 steps,
 // templates on the target tag, included by dynamics_<target>.cpp only.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The streaming cost of cost_terms.cpp (CostAccumulator, method.md §6) for one vector of lanes,
+// The streaming cost of cost_terms.cpp (CostAccumulator, method.md §6.1–6.2) for one vector of lanes,
 // each lane on its own clock: the impact segments, pre-impact levels and settling bookkeeping
 // become per-lane masks. Included by kernel_<target>.cpp only.
 #pragma once

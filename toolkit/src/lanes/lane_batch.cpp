@@ -28,15 +28,6 @@ std::string ceiling_reason(double ceiling) { return "cost passed the feasibility
 
 }  // namespace
 
-// What a lane's run ended with, kept until take(): the kernel's record and, for a state bound,
-// the first offending joint (ClosedLoop's order: |e| before |dq|, joint by joint).
-struct Ended {
-  StopRecord record;
-  int joint = -1;
-  bool error_bound = false;
-  double value = 0.0, limit = 0.0;
-};
-
 struct LaneBatch::Impl {
   template <class... Args>
   explicit Impl(Args&&... args) : data(std::forward<Args>(args)...) {}
@@ -44,13 +35,13 @@ struct LaneBatch::Impl {
   const LoopKernels* kernels = nullptr;
   int width = 0;
   std::vector<std::unique_ptr<Group>> groups;
-  std::vector<Ended> ended;
+  std::vector<StopRecord> ended;  // the record of each lane whose result waits for take()
   std::vector<char> has_result;
   std::vector<int> finished;
 
   Group& group_of(int lane) { return *groups[static_cast<std::size_t>(lane / width)]; }
   void capture(int lane);
-  RunResult result_of(const Ended& e) const;
+  RunResult result_of(const StopRecord& s) const;
 };
 
 LaneBatch::LaneBatch(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario,
@@ -110,26 +101,12 @@ void LaneBatch::load(int lane, const ControllerSpec& spec, double bound) {
 }
 
 void LaneBatch::Impl::capture(int lane) {
-  const LoopView& loop = data.view;
   Group& g = group_of(lane);
   const int l = lane % width;
-  Ended& e = ended[static_cast<std::size_t>(lane)];
-  e = Ended{};
-  e.record = g.stop[static_cast<std::size_t>(l)];
-  if (e.record.kind == kStateBound) {
-    for (int i = 0; i < loop.n && e.joint < 0; ++i) {
-      const double err = std::abs(g.view.q[i * width + l] - g.view.q_d[i * width + l]);
-      const double rate = std::abs(g.view.dq[i * width + l]);
-      if (err > loop.max_abs_error) {
-        e = Ended{e.record, i, true, err, loop.max_abs_error};
-      } else if (rate > loop.rate_bound[i]) {
-        e = Ended{e.record, i, false, rate, loop.rate_bound[i]};
-      }
-    }
-  }
+  ended[static_cast<std::size_t>(lane)] = g.stop[static_cast<std::size_t>(l)];
   has_result[static_cast<std::size_t>(lane)] = 1;
   g.loaded[static_cast<std::size_t>(l)] = 0;
-  kernels->restart(loop, g.view, l);
+  kernels->restart(data.view, g.view, l);
 }
 
 const std::vector<int>& LaneBatch::advance() {
@@ -155,10 +132,9 @@ const std::vector<int>& LaneBatch::advance() {
   return I.finished;
 }
 
-RunResult LaneBatch::Impl::result_of(const Ended& e) const {
+RunResult LaneBatch::Impl::result_of(const StopRecord& s) const {
   const LoopView& loop = data.view;
   RunResult r;
-  const StopRecord& s = e.record;
   r.ticks = s.ticks;
   r.t_stop = static_cast<double>(s.ticks) * loop.period;
   r.cost.J = s.J;
@@ -168,35 +144,35 @@ RunResult LaneBatch::Impl::result_of(const Ended& e) const {
   r.cost.J_ts = s.J_ts;
   switch (s.kind) {
     case kNonFiniteTorque:
-      r.status = "diverged";
+      r.status = RunStatus::diverged;
       r.reason = "the controller produced a non-finite torque";
       break;
     case kCeiling:
-      r.status = "diverged";
+      r.status = RunStatus::diverged;
       r.reason = ceiling_reason(loop.ceiling);
       break;
     case kBound:
-      r.status = "truncated";
+      r.status = RunStatus::truncated;
       r.reason = "cost lower bound passed the given bound";
       break;
     case kNonFiniteState:
-      r.status = "diverged";
+      r.status = RunStatus::diverged;
       r.reason = "the plant state became non-finite";
       break;
     case kStateBound:
-      r.status = "diverged";
-      r.reason = joint_reason(e.error_bound ? "|e|" : "|dq|", e.joint, e.value, e.limit);
+      r.status = RunStatus::diverged;
+      r.reason = joint_reason(s.error_bound ? "|e|" : "|dq|", s.joint, s.value, s.limit);
       break;
     default:
       r.J = r.cost.J;
       if (!(r.J <= loop.ceiling)) {
-        r.status = "diverged";
+        r.status = RunStatus::diverged;
         r.reason = ceiling_reason(loop.ceiling);
       }
   }
   const double T = static_cast<double>(loop.ticks) * loop.period;
-  if (r.status == "diverged") r.J = data.penalty * (2.0 - r.t_stop / T);
-  if (r.status == "truncated") r.J = r.cost.J;
+  if (r.diverged()) r.J = data.penalty * (2.0 - r.t_stop / T);
+  if (r.truncated()) r.J = r.cost.J;
   return r;
 }
 

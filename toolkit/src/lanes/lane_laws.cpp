@@ -1,8 +1,10 @@
 // ControllerSpec -> lane arrays (lane_laws.hpp).
 #include "armtune/toolkit/lanes/lane_laws.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
+#include <variant>
 
 #include "armtune/toolkit/fractional.hpp"
 #include "armtune/toolkit/rbf_network.hpp"
@@ -11,26 +13,25 @@ namespace armtune::lanes {
 
 namespace {
 
-int law_kind(const std::string& law) {
-  if (law == "computed-torque") return kComputedTorque;
-  if (law == "itsmc") return kItsmc;
-  if (law == "st-itsmc") return kStItsmc;
-  if (law == "rbf-iitsmc") return kRbfIitsmc;
-  throw std::invalid_argument("controller law '" + law + "' is unknown to the lane kernel");
-}
-
-// The fractional settings with the surface's order (controller.cpp: spec.mu is the one tuned).
-FractionalSettings fractional_of(const ControllerSpec& spec) {
-  FractionalSettings f = spec.fractional;
-  f.mu = spec.mu;
-  return f;
+int law_kind(Law law) {
+  switch (law) {
+    case Law::computed_torque:
+      return kComputedTorque;
+    case Law::itsmc:
+      return kItsmc;
+    case Law::st_itsmc:
+      return kStItsmc;
+    case Law::rbf_iitsmc:
+      break;
+  }
+  return kRbfIitsmc;
 }
 
 }  // namespace
 
 LawLayout law_layout(const ControllerSpec& spec, int n, double period) {
   LawLayout w;
-  w.law = law_kind(spec.law);
+  w.law = law_kind(spec.law());
   w.n = n;
   int next = 0;
   const auto vec = [&]() {
@@ -55,7 +56,8 @@ LawLayout law_layout(const ControllerSpec& spec, int n, double period) {
       w.k2 = vec();
     }
   } else {
-    const FractionalSettings f = fractional_of(spec);
+    const RbfIitsmcParams& p = std::get<RbfIitsmcParams>(spec.params);
+    const FractionalSettings f = p.fractional_settings();
     if (f.method == "grunwald_letnikov")
       throw std::invalid_argument(
           "fractional.method = \"grunwald_letnikov\": the lane kernel supports \"oustaloup\" and "
@@ -66,7 +68,8 @@ LawLayout law_layout(const ControllerSpec& spec, int n, double period) {
     w.first_order_hold = cascade.hold() == InputHold::first_order;
     w.refined = f.method == "refined_oustaloup";
     w.order = f.order;
-    w.nodes = RbfNetwork(spec.rbf, n, period).nodes();
+    w.history = std::lround(f.history / period);  // as the scalar law counts it
+    w.nodes = RbfNetwork(p.rbf_settings(), n, period).nodes();
     w.kp = vec();
     w.ki = vec();
     w.K = vec();
@@ -99,54 +102,51 @@ void write_lane_parameters(const ControllerSpec& spec, const LawLayout& layout, 
   const LawLayout shape = law_layout(spec, n, period);
   if (shape.law != layout.law || shape.sections != layout.sections || shape.nodes != layout.nodes ||
       shape.refined != layout.refined || shape.first_order_hold != layout.first_order_hold ||
-      shape.order != layout.order)
-    throw std::invalid_argument("controller " + spec.law +
-                                ": its law, RBF nodes or fractional method/order/hold differ from the batch's");
+      shape.order != layout.order || shape.history != layout.history)
+    throw std::invalid_argument(std::string("controller ") + law_to_string(spec.law()) +
+                                ": its law, RBF nodes or fractional method/order/hold/history differ from the batch's");
   const auto put = [&](int slot, double value) { params[slot * width + lane] = value; };
   const auto put_vec = [&](int slot, const Eigen::VectorXd& v) {
     for (int i = 0; i < n; ++i) put(slot + i, v[i]);
   };
-  switch (layout.law) {
-    case kComputedTorque:
-      put_vec(layout.kp, spec.ct_kp);
-      put_vec(layout.kd, spec.ct_kd);
-      return;
-    case kItsmc:
-    case kStItsmc:
-      put_vec(layout.K1, spec.K1);
-      put_vec(layout.K2, spec.K2);
-      put(layout.alpha, spec.alpha);
-      if (layout.law == kItsmc) {
-        put_vec(layout.K, spec.K);
-        put_vec(layout.eta, spec.eta);
-        put_vec(layout.Phi, spec.Phi);
-      } else {
-        put_vec(layout.k1, spec.k1);
-        put_vec(layout.k2, spec.k2);
-      }
-      return;
-    default:
-      break;
-  }
-  put_vec(layout.kp, spec.kp);
-  put_vec(layout.ki, spec.ki);
-  put_vec(layout.K, spec.K);
-  put_vec(layout.eta, spec.eta);
-  put_vec(layout.Phi, spec.Phi);
-  put_vec(layout.gamma, spec.rbf.gamma);
-  put(layout.mu, spec.mu);
-  put(layout.alpha, spec.alpha);
-  put(layout.delta, spec.delta);
-  put(layout.sigma, spec.rbf.sigma);
-  put(layout.omega_b, spec.fractional.omega_b);
-  put(layout.omega_h, spec.fractional.omega_h);
-  put(layout.refined_b, spec.fractional.refined_b);
-  put(layout.refined_d, spec.fractional.refined_d);
-  // The network as the scalar law builds it (validates; its centres and widths).
-  const RbfNetwork network(spec.rbf, n, period);
-  for (int i = 0; i < layout.nodes; ++i) {
-    for (int k = 0; k < n; ++k) put(layout.centres + i * n + k, network.centres()(k, i));
-    put(layout.widths + i, network.widths()[i]);
+  if (const auto* p = std::get_if<ComputedTorqueParams>(&spec.params)) {
+    put_vec(layout.kp, p->kp);
+    put_vec(layout.kd, p->kd);
+  } else if (const auto* p = std::get_if<ItsmcParams>(&spec.params)) {
+    put_vec(layout.K1, p->K1);
+    put_vec(layout.K2, p->K2);
+    put(layout.alpha, p->alpha);
+    put_vec(layout.K, p->K);
+    put_vec(layout.eta, p->eta);
+    put_vec(layout.Phi, p->Phi);
+  } else if (const auto* p = std::get_if<StItsmcParams>(&spec.params)) {
+    put_vec(layout.K1, p->K1);
+    put_vec(layout.K2, p->K2);
+    put(layout.alpha, p->alpha);
+    put_vec(layout.k1, p->k1);
+    put_vec(layout.k2, p->k2);
+  } else {
+    const RbfIitsmcParams& r = std::get<RbfIitsmcParams>(spec.params);
+    put_vec(layout.kp, r.kp);
+    put_vec(layout.ki, r.ki);
+    put_vec(layout.K, r.K);
+    put_vec(layout.eta, r.eta);
+    put_vec(layout.Phi, r.Phi);
+    put_vec(layout.gamma, r.gamma);
+    put(layout.mu, r.mu);
+    put(layout.alpha, r.alpha);
+    put(layout.delta, r.delta);
+    put(layout.sigma, r.sigma);
+    put(layout.omega_b, r.fractional.omega_b);
+    put(layout.omega_h, r.fractional.omega_h);
+    put(layout.refined_b, r.fractional.refined_b);
+    put(layout.refined_d, r.fractional.refined_d);
+    // The network as the scalar law builds it (validates; its centres and widths).
+    const RbfNetwork network(r.rbf_settings(), n, period);
+    for (int i = 0; i < layout.nodes; ++i) {
+      for (int k = 0; k < n; ++k) put(layout.centres + i * n + k, network.centres()(k, i));
+      put(layout.widths + i, network.widths()[i]);
+    }
   }
 }
 

@@ -1,4 +1,4 @@
-// The control laws for one vector of lanes (method.md §3; controller.cpp's laws with the
+// The control laws for one vector of lanes (method.md §3.2–3.5; controller.cpp's laws with the
 // operators of §2: boundary-layer mapping, fractional cascade, RBF network), each lane with its
 // own parameters and states. Included by kernel_<target>.cpp only. The operations follow
 // controller.cpp, fractional.cpp and rbf_network.cpp in order, so a lane agrees with the scalar
@@ -138,6 +138,21 @@ void setup_rbf(const LoopView& L, const GroupView& g, int lane) {
 
 // The fractional cascade's step (SectionCascadeIntegral::step): u, du -> value y (g.sig · gain)
 // and derivative yd (g.rate · gain). A lane at its first tick (t = 0) does not advance.
+// Section i's state x for channel slot `slot` over one period (x ← e^{−pT} x + g0 u_prev + g1 u
+// where `advance`, else kept), stored and returned; u: the section's input now.
+template <class Tag>
+inline Vec<Tag> section_state(const LawLayout& w, const GroupView& g, int i, int slot, const Vec<Tag>& u,
+                              const typename Vec<Tag>::batch_bool_type& advance) {
+  using B = Vec<Tag>;
+  const B x = load<B>(g.x, slot);
+  const B next = xsimd::select(advance,
+                               param<B>(g, w.sec_decay, i) * x + param<B>(g, w.sec_prev, i) * load<B>(g.prev, slot) +
+                                   param<B>(g, w.sec_now, i) * u,
+                               x);
+  store(g.x, slot, next);
+  return next;
+}
+
 template <class Tag>
 void fractional_step(const LoopView& L, const GroupView& g, const typename Vec<Tag>::batch_bool_type& advance) {
   using B = Vec<Tag>;
@@ -150,18 +165,37 @@ void fractional_step(const LoopView& L, const GroupView& g, const typename Vec<T
     for (int i = 0; i < w.sections; ++i) {
       const B c = param<B>(g, w.sec_c, i), d = param<B>(g, w.sec_d, i);
       const int slot = i * n + j;
-      B x = load<B>(g.x, slot);
-      x = xsimd::select(advance,
-                        param<B>(g, w.sec_decay, i) * x + param<B>(g, w.sec_prev, i) * load<B>(g.prev, slot) +
-                            param<B>(g, w.sec_now, i) * sig,
-                        x);
-      store(g.x, slot, x);
+      const B x = section_state<Tag>(w, g, i, slot, sig, advance);
       store(g.prev, slot, sig);
       rate = c * (sig - param<B>(g, w.sec_pole, i) * x) + d * rate;
       sig = c * x + d * sig;
     }
     store(g.sig, j, sig);
     store(g.rate, j, rate);
+  }
+}
+
+// method.md §2.2.6, FractionalIntegral::start_with_history: before a lane's first real sample
+// the input is held at that sample's value u (g.u) with zero rate for `history` samples — the
+// first of them does not advance the states, the others do. Only the lanes in `fresh` (at their
+// first tick) change.
+template <class Tag>
+void fractional_history(const LoopView& L, const GroupView& g, const typename Vec<Tag>::batch_bool_type& fresh) {
+  using B = Vec<Tag>;
+  const LawLayout& w = L.law;
+  const int n = w.n;
+  for (int j = 0; j < n; ++j) {
+    const B u0 = load<B>(g.u, j);
+    for (long h = 0; h < w.history; ++h) {
+      const auto advance = fresh && (B(static_cast<double>(h)) > B(0.0));
+      B sig = u0;
+      for (int i = 0; i < w.sections; ++i) {
+        const int slot = i * n + j;
+        const B x = section_state<Tag>(w, g, i, slot, sig, advance);
+        store(g.prev, slot, xsimd::select(fresh, sig, load<B>(g.prev, slot)));
+        sig = param<B>(g, w.sec_c, i) * x + param<B>(g, w.sec_d, i) * sig;
+      }
+    }
   }
 }
 
@@ -231,7 +265,8 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
       store(g.u, i, value);
       store(g.du, i, slope * ed);
     }
-    fractional_step<Tag>(L, g, started);
+    if (w.history > 0 && !xsimd::all(started)) fractional_history<Tag>(L, g, !started);
+    fractional_step<Tag>(L, g, w.history > 0 ? (started || !started) : started);
     const B gain = param<B>(g, w.gain);
     for (int i = 0; i < n; ++i) {
       const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);

@@ -19,8 +19,8 @@ std::vector<double> values(const Eigen::VectorXd& v) { return std::vector<double
 LoopData::LoopData(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario,
                    const PlantSettings& plant, const MetricsSettings& metrics, const CostSettings& cost,
                    const ControllerSpec& prototype, int bound_check_ticks) {
-  if (plant.kind != "analytic")
-    throw std::invalid_argument("lanes: plant.kind = \"" + plant.kind +
+  if (plant.kind != PlantKind::analytic)
+    throw std::invalid_argument(std::string("lanes: plant.kind = \"") + plant_kind_to_string(plant.kind) +
                                 "\": the lane kernel simulates the analytic plant; the ODE plant runs on the scalar "
                                 "path only (lanes = 1)");
   if (!(cost.penalty >= cost.ceiling && cost.ceiling > 0))

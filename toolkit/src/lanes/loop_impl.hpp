@@ -1,4 +1,4 @@
-// The sampled-data closed loop of closed_loop.cpp for one vector of lanes (method.md §4, §6):
+// The sampled-data closed loop of closed_loop.cpp for one vector of lanes (method.md §4.1–4.3, §6.2–6.4):
 // per lane its own clock, reference, law, delay line, saturation, cost and stop checks, in
 // ClosedLoop::run's order; branches are masks and each lane stops on its own. Included by
 // kernel_<target>.cpp only.
@@ -180,33 +180,89 @@ void reference_and_measurement(const LoopView& L, const GroupView& g, const Vec<
   dqm = g.dq_meas;
 }
 
-// After the plant step: a non-finite state, then |e| and |dq| bounds (ClosedLoop's order) for the
-// lanes not stopped yet; returns the lanes that stop.
+// method.md §4.3: the lanes whose state (g.q, g.dq) is inside |e| <= max_abs_error (against
+// g.q_d, the reference at the state's time) and |dq| <= the rate bound.
+template <class Tag>
+Mask<Vec<Tag>> inside_bounds(const LoopView& L, const GroupView& g) {
+  using B = Vec<Tag>;
+  Mask<B> inside = B(0.0) == B(0.0);
+  for (int i = 0; i < L.n; ++i)
+    inside = inside && !(xsimd::abs(load<B>(g.q, i) - load<B>(g.q_d, i)) > B(L.max_abs_error)) &&
+             !(xsimd::abs(load<B>(g.dq, i)) > B(L.rate_bound[i]));
+  return inside;
+}
+
+// Records a state bound for the loaded lanes in `which` with the lower bound of the cost so far
+// and ClosedLoop's reason: the first joint out of bounds, |e| before |dq|.
+template <class Tag>
+int record_state_bounds(const LoopView& L, const GroupView& g, const Mask<Vec<Tag>>& which, long extra) {
+  constexpr int V = static_cast<int>(Vec<Tag>::size);
+  Vec<Tag> terms[5];
+  cost_weighted<Tag>(L, g, false, terms);
+  const int count = record_stops<Tag>(g, which, kStateBound, terms, extra);
+  for (int l = 0; l < V; ++l) {
+    StopRecord& r = g.stop[l];
+    if (r.kind != kStateBound || r.joint >= 0) continue;
+    for (int i = 0; i < L.n && r.joint < 0; ++i) {
+      const double e = __builtin_fabs(g.q[i * V + l] - g.q_d[i * V + l]), rate = __builtin_fabs(g.dq[i * V + l]);
+      if (e > L.max_abs_error) {
+        r.joint = i;
+        r.error_bound = true;
+        r.value = e;
+        r.limit = L.max_abs_error;
+      } else if (rate > L.rate_bound[i]) {
+        r.joint = i;
+        r.value = rate;
+        r.limit = L.rate_bound[i];
+      }
+    }
+  }
+  return count;
+}
+
+// After the plant step: a non-finite state ends the lanes not stopped yet.
 template <class Tag>
 Mask<Vec<Tag>> state_checks(const LoopView& L, const GroupView& g, const Mask<Vec<Tag>>& done, int& stopped) {
   using B = Vec<Tag>;
-  Mask<B> state_ok = B(0.0) == B(0.0), inside = state_ok;
-  for (int i = 0; i < L.n; ++i) {
-    const B q = load<B>(g.q, i), dq = load<B>(g.dq, i);
-    state_ok = state_ok && finite(q) && finite(dq);
-    inside =
-        inside && !(xsimd::abs(q - load<B>(g.q_d, i)) > B(L.max_abs_error)) && !(xsimd::abs(dq) > B(L.rate_bound[i]));
-  }
-  const Mask<B> bad_state = !done && !state_ok, out = !done && state_ok && !inside;
-  if (xsimd::any(bad_state || out)) {
+  Mask<B> state_ok = B(0.0) == B(0.0);
+  for (int i = 0; i < L.n; ++i) state_ok = state_ok && finite(load<B>(g.q, i)) && finite(load<B>(g.dq, i));
+  const Mask<B> bad_state = !done && !state_ok;
+  if (xsimd::any(bad_state)) {
     B terms[5];
     cost_weighted<Tag>(L, g, false, terms);
     stopped += record_stops<Tag>(g, bad_state, kNonFiniteState, terms, 1);
-    stopped += record_stops<Tag>(g, out, kStateBound, terms, 1);
   }
-  return bad_state || out;
+  return bad_state;
+}
+
+// The lanes reaching the horizon with this tick: the state reached at T against the reference
+// at T (a state bound, with ticks = the horizon), else the run is complete.
+template <class Tag>
+Mask<Vec<Tag>> horizon_checks(const LoopView& L, const GroupView& g, const Clock<Tag>& c, const Mask<Vec<Tag>>& done,
+                              int& stopped) {
+  using B = Vec<Tag>;
+  const Mask<B> last = !done && c.tick + B(1.0) == B(static_cast<double>(L.ticks));
+  if (!xsimd::any(last)) return last;
+  reference_waves(L, g, c.t + B(L.period));
+  for (int i = 0; i < L.n; ++i) {
+    B q, dq, ddq;
+    reference_joint(L, g, i, q, dq, ddq);
+    store(g.q_d, i, q);
+  }
+  const Mask<B> out = last && !inside_bounds<Tag>(L, g);
+  if (xsimd::any(out)) stopped += record_state_bounds<Tag>(L, g, out, 1);
+  B terms[5];
+  cost_weighted<Tag>(L, g, true, terms);
+  stopped += record_stops<Tag>(g, last && !out, kFinished, terms, 1);
+  return last;
 }
 
 }  // namespace detail
 
-// One tick is ClosedLoop::run's loop body for every lane at once (method.md §4): reference,
-// measurement, law, delay and saturation, the torque check, the cost (method.md §6) and its
-// bound checks, the plant step, the state checks, the horizon.
+// One tick is ClosedLoop::run's loop body for every lane at once (method.md §4.1–4.3): reference, the
+// state reached at t_k against its bounds, measurement, law, delay and saturation, the torque
+// check, the cost (method.md §6.2–6.3) and its bound checks, the plant step, the non-finite check, the
+// horizon.
 template <class Tag>
 int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
   using B = Vec<Tag>;
@@ -216,6 +272,9 @@ int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
     const detail::Clock<Tag> c = detail::clock_of<Tag>(L, g);
     const double *qm, *dqm;
     detail::reference_and_measurement<Tag>(L, g, c.t, qm, dqm);
+    int stopped = 0;
+    Mask<B> done = c.started && !detail::inside_bounds<Tag>(L, g);
+    if (xsimd::any(done)) stopped += detail::record_state_bounds<Tag>(L, g, done, 0);
     detail::law_tick<Tag>(L, g, qm, dqm, c.started);
     detail::apply_practical_effects<Tag>(L, g, c.tick);
     Mask<B> torque_ok = B(0.0) == B(0.0);
@@ -224,14 +283,13 @@ int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
       torque_ok = torque_ok && finite(load<B>(g.tau, i));
     }
     B terms[5];
-    int stopped = 0;
-    if (!xsimd::all(torque_ok)) {
+    if (xsimd::any(!done && !torque_ok)) {
       detail::cost_weighted<Tag>(L, g, false, terms);
-      stopped += detail::record_stops<Tag>(g, !torque_ok, kNonFiniteTorque, terms, 0);
+      stopped += detail::record_stops<Tag>(g, !done && !torque_ok, kNonFiniteTorque, terms, 0);
     }
+    done = done || !torque_ok;
     detail::cost_add<Tag>(L, g, c.t, c.started);
-    Mask<B> done = !torque_ok;
-    if (xsimd::any(c.check)) {
+    if (xsimd::any(c.check && !done)) {
       detail::cost_weighted<Tag>(L, g, false, terms);
       const Mask<B> ceiling = c.check && !done && terms[0] > B(L.ceiling);
       const Mask<B> bound = c.check && !done && !ceiling && terms[0] > load<B>(g.bound, 0);
@@ -241,16 +299,12 @@ int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
     }
     lane_plant_advance<Tag>(L.plant, g.plant, g.q, g.dq, g.tau, g.step);
     done = done || detail::state_checks<Tag>(L, g, done, stopped);
+    done = done || detail::horizon_checks<Tag>(L, g, c, done, stopped);
     for (int l = 0; l < V; ++l) ++g.tick[l];
     ++*g.group_tick;
-    const Mask<B> finished = !done && c.tick + B(1.0) == B(static_cast<double>(L.ticks));
-    if (xsimd::any(finished)) {
-      detail::cost_weighted<Tag>(L, g, true, terms);
-      stopped += detail::record_stops<Tag>(g, finished, kFinished, terms, 0);
-    }
     // Lanes nobody waits for restart at once; loaded ones stay frozen for the caller.
     alignas(64) double flags[V];
-    detail::flags_of<B>(done || finished, flags);
+    detail::flags_of<B>(done, flags);
     for (int l = 0; l < V; ++l)
       if (flags[l] != 0.0 && !g.loaded[l]) lane_restart<Tag>(L, g, l);
     if (stopped > 0) return stopped;

@@ -45,37 +45,49 @@ struct RunOptions {
 // columns feed timeseries.csv.
 struct Trace {
   double dt = 0.0;
-  SampleMatrix e_full, tau_full;                 // ticks × n
-  std::vector<double> t;                         // decimated times, s
-  SampleMatrix q, dq, q_ref, e, tau, s;          // decimated, rows × n (s empty without surface)
+  SampleMatrix e_full, tau_full;         // ticks × n
+  std::vector<double> t;                 // decimated times, s
+  SampleMatrix q, dq, q_ref, e, tau, s;  // decimated, rows × n (s empty without surface)
   Eigen::Index rows = 0;
 };
 
+// How a run ended (method.md §4.3, §6.3–6.4): it ran to the horizon, it failed (diverged,
+// non-finite values, a state bound or the cost ceiling: scored with the penalty), or it stopped
+// because its cost's lower bound passed the bound it was given.
+enum class RunStatus { ok, diverged, truncated };
+
+// "ok" | "diverged" | "truncated" (as written in records and tables).
+const char* run_status_to_string(RunStatus status);
+
 struct RunResult {
-  std::string status = "ok";  // "ok" | "diverged" | "truncated"
-  std::string reason;         // why a run stopped early
-  double t_stop = 0.0;        // s, time reached
+  RunStatus status = RunStatus::ok;
+  std::string reason;   // why a run stopped early
+  double t_stop = 0.0;  // s, time reached
   long ticks = 0;
-  double J = 0.0;             // the cost used for ranking (penalty when diverged)
-  CostBreakdown cost;         // the terms (of the part that ran)
+  double J = 0.0;                     // the cost used for ranking (penalty when diverged)
+  CostBreakdown cost;                 // the terms (of the part that ran)
   std::vector<JointMetrics> metrics;  // when recorded
   Trace trace;                        // when recorded
-  bool truncated() const { return status == "truncated"; }
-  bool diverged() const { return status == "diverged"; }
+  bool ok() const { return status == RunStatus::ok; }
+  bool truncated() const { return status == RunStatus::truncated; }
+  bool diverged() const { return status == RunStatus::diverged; }
 };
 
 // One closed loop: owns the plant (built once) and reuses it for every run. Not thread-safe:
 // give each thread its own ClosedLoop.
 class ClosedLoop {
  public:
-  ClosedLoop(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario,
-             const PlantSettings& plant, const MetricsSettings& metrics, const CostSettings& cost);
+  ClosedLoop(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario, const PlantSettings& plant,
+             const MetricsSettings& metrics, const CostSettings& cost);
   RunResult run(const ControllerSpec& spec, const RunOptions& options);
   const Scenario& scenario() const { return scenario_; }
   const MetricsSettings& metrics_settings() const { return metrics_; }
   long ticks() const { return ticks_; }
 
  private:
+  bool out_of_bounds(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, const Eigen::VectorXd& rate_bound,
+                     RunResult& r) const;
+
   ArmModel nominal_, true_;
   Scenario scenario_;
   PlantSettings plant_settings_;

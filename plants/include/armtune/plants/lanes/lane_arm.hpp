@@ -1,4 +1,4 @@
-// The arm as the lane kernels see it (method.md §1, joint placements): for each joint k a fixed
+// The arm as the lane kernels see it (method.md §1.1, joint placements): for each joint k a fixed
 // placement — the rotation and translation from the frame of link k−1 (the base for k = 0) to
 // the frame of joint k, whose z axis is the joint axis — and link k's mass properties in its own
 // frame, which is the joint frame rotated by q_k + theta_offset_k about that z axis. Lane-

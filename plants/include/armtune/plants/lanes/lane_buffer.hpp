@@ -1,4 +1,4 @@
-// Storage of lane-batched quantities (method.md §4): a block of doubles laid out as
+// Storage of lane-batched quantities (method.md §4.1): a block of doubles laid out as
 // [slot][lane], one SIMD vector of `width` lanes per slot, 64-byte aligned, zeroed. A lane-varying
 // scalar takes one slot, an n-vector n slots (slot i = component i of every lane). Sized once;
 // nothing here allocates after construction.

@@ -1,4 +1,4 @@
-// Lane-batched rigid-body dynamics of a serial arm (method.md §1): the algorithms of
+// Lane-batched rigid-body dynamics of a serial arm (method.md §1.1, §1.5–1.9): the algorithms of
 // dynamics.hpp — forward kinematics, Newton–Euler (one and two rates), CRBA, forward dynamics by
 // an LDLᵀ factorisation — evaluated for one SIMD vector of `width` lanes at once, each lane with
 // its own state. Everything is in base coordinates as in dynamics.cpp, but the kinematics work

@@ -1,4 +1,4 @@
-// The analytic plant of plant.hpp / analytic_plant.hpp for one vector of lanes (method.md §1):
+// The analytic plant of plant.hpp / analytic_plant.hpp for one vector of lanes (method.md §1.3, §1.10):
 // M(q) ddq + C dq + G = tau − F(dq) − tau_d(t) of the TRUE arm, integrated with ode3 or RK4 at the
 // step h, every stage evaluating the loads at its own time. Each lane has its own state and its
 // own clock (lanes may start at different ticks), so the disturbance and the impacts are

@@ -1,4 +1,4 @@
-// The plain data the per-target lane kernels work on (method.md §1, §4): views of the arm, the
+// The plain data the per-target lane kernels work on (method.md §1, §4.1): views of the arm, the
 // workspaces and the plant as raw pointers, the target tags, and the kernels' declarations.
 // This header includes nothing but <cstddef> on purpose: the per-target translation units
 // (compiled with AVX2 or AVX-512 flags) include it, and any inline function they shared with the

@@ -1,4 +1,4 @@
-// Vector arithmetic of the lane kernels (method.md §4): xsimd 8 batches of doubles, included
+// Vector arithmetic of the lane kernels (method.md §4.1): xsimd 8 batches of doubles, included
 // only by the per-target kernel translation units, each of which defines
 // ARMTUNE_LANES_TARGET_SUFFIX and is compiled with -ffp-contract=off and its target's flags.
 //

@@ -1,4 +1,4 @@
-// The SIMD targets the lane kernels are compiled for, and the one this CPU runs (method.md §4:
+// The SIMD targets the lane kernels are compiled for, and the one this CPU runs (method.md §4.1:
 // lane-batched closed loops). Every target is built into every binary (per-target translation
 // units compiled with their own instruction-set flags) and chosen at run time from CPUID and the
 // operating system's saved vector state, so a portable build uses AVX-512 where the CPU has it

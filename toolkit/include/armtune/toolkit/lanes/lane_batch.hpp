@@ -1,4 +1,4 @@
-// W closed loops side by side in SIMD lanes (method.md §4): ClosedLoop::run of the analytic plant
+// W closed loops side by side in SIMD lanes (method.md §4.1): ClosedLoop::run of the analytic plant
 // for W parameter sets at once, each lane with its own θ — its own plant state, law states,
 // fractional filters, RBF weights, cost accumulator and clock. A lane stops on its own
 // (divergence, state bounds, the ceiling, its early-termination bound, the horizon) with

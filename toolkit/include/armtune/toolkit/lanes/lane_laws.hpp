@@ -1,10 +1,10 @@
-// Control-law parameters in lane arrays (method.md §3): the layout of one law's per-lane
+// Control-law parameters in lane arrays (method.md §3.2–3.6): the layout of one law's per-lane
 // parameters and the one function that reads a ControllerSpec into it. When ControllerSpec is
 // reorganised into one parameter struct per law, write_lane_parameters is what changes.
 #pragma once
 
-#include "armtune/toolkit/controller.hpp"
 #include "armtune/toolkit/lanes/loop_views.hpp"
+#include "armtune/toolkit/laws.hpp"
 
 namespace armtune::lanes {
 

@@ -1,4 +1,4 @@
-// The plain data of the lane-batched closed loop (method.md §3, §4, §6): where one vector of
+// The plain data of the lane-batched closed loop (method.md §3, §4.1–4.3, §6.2–6.4): where one vector of
 // lanes keeps its law parameters, states and cost accumulator, the lane-invariant scenario, and
 // the per-target kernels' declarations. Like plants/lanes/lane_views.hpp this header includes no
 // Eigen and no std container, because the per-target translation units include it.
@@ -21,6 +21,7 @@ struct LawLayout {
   bool first_order_hold = true;
   bool refined = false;  // refined Oustaloup (else Oustaloup)
   int order = 0;         // Oustaloup N: 2N + 1 sections
+  long history = 0;      // samples of constant input before t = 0 (method.md §2.2.6)
   // raw, n slots each
   int kp = -1, kd = -1, ki = -1, K1 = -1, K2 = -1, K = -1, eta = -1, Phi = -1, k1 = -1, k2 = -1, gamma = -1;
   // raw, one slot each
@@ -41,7 +42,7 @@ enum StopKind : int {
   kCeiling = 2,          // lower bound passed the ceiling at a check tick: diverged
   kBound = 3,            // lower bound passed the lane's bound: truncated
   kNonFiniteState = 4,
-  kStateBound = 5,  // |e| or |dq| out of bounds (the reason is read from the state)
+  kStateBound = 5,  // |e| or |dq| of the state reached at t_k (k > 0, or the horizon) out of bounds
   kFinished = 6,    // the whole horizon; cost = the final cost
 };
 
@@ -49,6 +50,11 @@ struct StopRecord {
   int kind = kRunning;
   long ticks = 0;
   double J = 0.0, J_ss = 0.0, J_tv = 0.0, J_os = 0.0, J_ts = 0.0;
+  // kStateBound: the first joint out of bounds in ClosedLoop's order (|e| before |dq|, joint by
+  // joint), the value and the bound
+  int joint = -1;
+  bool error_bound = false;  // |e| (else |dq|)
+  double value = 0.0, limit = 0.0;
 };
 
 // Lane-invariant data of one batch (pointers into a LaneBatch).
