@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "armtune/toolkit/run_record.hpp"
+#include "field_json.hpp"
 #include "tune_outputs.hpp"
 
 namespace armtune::cli {
@@ -57,17 +58,9 @@ std::string optimizer_dir_name(const std::string& optimizer) {
   return s;
 }
 
-std::string exact_number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  std::string s(buf);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float
-  return s;
-}
-
 nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nlohmann::json& extra) {
   nlohmann::json config = nlohmann::json::parse(x.doc->to_json());
-  for (const char* k : {"base", "study", "sweep_weights"}) config.erase(k);
+  for (const char* k : {"base", "study", "sweep_weights", "sweep_boundary"}) config.erase(k);
   if (config.contains("tuning")) {
     config["tuning"].erase("threads");
     config["tuning"].erase("optimizer");
@@ -76,9 +69,7 @@ nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nl
   s["config"] = config;
   s["plant"] = std::string(plant_kind_to_string(x.plant.kind));
   s["max_evaluations"] = t.stop.max_evaluations;
-  s["max_iterations"] = t.stop.max_iterations == std::numeric_limits<std::size_t>::max()
-                            ? nlohmann::json(nullptr)
-                            : nlohmann::json(t.stop.max_iterations);
+  s["max_iterations"] = fields_json(stop_fields(), t.stop)["max_iterations"];  // null: no cap
   for (auto it = extra.begin(); it != extra.end(); ++it) s[it.key()] = it.value();
   return s;
 }

@@ -14,6 +14,7 @@
 #include "armtune/toolkit/closed_loop.hpp"
 #include "armtune/toolkit/experiment.hpp"
 #include "armtune/toolkit/lanes/lane_batch.hpp"
+#include "armtune/toolkit/laws.hpp"
 #include "armtune/toolkit/readers/experiment_reader.hpp"
 
 namespace armtune::test {
@@ -46,6 +47,33 @@ inline std::vector<RunResult> lane_runs(const Experiment& x, const std::vector<C
                                         bool refill = true) {
   lanes::LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, specs.front(), options);
   return lanes::run_all(batch, specs, bounds, refill);
+}
+
+// x moved onto `arm` (n links): perturbed by constant mass and inertia factors, a sum-of-sines
+// reference, initial errors and a disturbance of the paper's kind sized for n joints, and every
+// law's per-joint gains set to their first value on all n joints.
+inline Experiment on_arm(Experiment x, const ArmModel& arm, double mass_factor, double inertia_factor) {
+  const int n = arm.dof();
+  x.nominal = arm;
+  Perturbation p;
+  p.mass_factor = Eigen::VectorXd::Constant(n, mass_factor);
+  p.inertia_factor = Eigen::VectorXd::Constant(n, inertia_factor);
+  x.true_model = perturbed(x.nominal, p);
+  Scenario& s = x.scenario;
+  SineComponent c{Eigen::VectorXd::Constant(n, 0.3), Eigen::VectorXd::LinSpaced(n, 1.0, 3.0),
+                  Eigen::VectorXd::LinSpaced(n, 0.0, 0.5)};
+  s.reference = Reference(Eigen::VectorXd::LinSpaced(n, -0.2, 0.2), {c});
+  s.initial_error = Eigen::VectorXd::LinSpaced(n, 0.03, -0.02);
+  s.initial_rate_error = Eigen::VectorXd::Zero(n);
+  s.loads.disturbance.amplitude = Eigen::VectorXd::Constant(n, 0.5);
+  s.loads.disturbance.omega = Eigen::VectorXd::Constant(n, 3.0);
+  s.loads.disturbance.phase = Eigen::VectorXd::Zero(n);
+  for (auto& [law, spec] : x.controllers) {
+    const std::vector<ParameterInfo>& table = law_parameters(law);
+    for (std::size_t i = 0; i < table.size(); ++i)
+      if (Eigen::VectorXd* v = parameter_slot(spec, i).vector) *v = Eigen::VectorXd::Constant(n, (*v)[0]);
+  }
+  return x;
 }
 
 // Relative agreement of two cost values (absolute below 1).

@@ -1,4 +1,4 @@
-// Settings validation and the factory (SPEC §7, STYLE "Interfaces"): a bad value throws
+// Settings validation and the factory (method.md §7, STYLE "Interfaces"): a bad value throws
 // std::invalid_argument naming the field; unknown optimiser names list the allowed ones.
 #include <gtest/gtest.h>
 
@@ -37,7 +37,7 @@ TEST(OptimiserSettings, DefaultsAreValid) {
   EXPECT_NO_THROW(s.pso.validate());
   EXPECT_NO_THROW(s.nlopt.validate());
   EXPECT_NO_THROW(StopCriteria{}.validate());
-  // SPEC §7 defaults.
+  // method.md §7.3–§7.5 defaults.
   EXPECT_EQ(s.aspso.swarm_size, 60u);
   EXPECT_EQ(s.aspso.theta_hi, 0.3);
   EXPECT_EQ(s.aspso.theta_lo, 0.05);
@@ -68,7 +68,15 @@ TEST(OptimiserSettings, AspsoBadValuesNameTheField) {
   expect_aspso_rejects([](AspsoSettings& a) { a.mutate_fraction = 1.2; }, "aspso.mutate_fraction");
   expect_aspso_rejects([](AspsoSettings& a) { a.de_F = 0.0; }, "aspso.de_F");
   expect_aspso_rejects([](AspsoSettings& a) { a.velocity_clamp = 0.0; }, "aspso.velocity_clamp");
-  expect_aspso_rejects([](AspsoSettings& a) { a.bound_handling = "wrap"; }, "aspso.bound_handling");
+  // Outside the enum's table (only a cast can make one): rejected like any bad value.
+  expect_aspso_rejects([](AspsoSettings& a) { a.bound_handling = static_cast<BoundHandling>(7); },
+                       "aspso.bound_handling");
+  BoundHandling h = BoundHandling::clamp;
+  EXPECT_FALSE(string_to_bound_handling("wrap", &h));
+  EXPECT_TRUE(string_to_bound_handling("reflect", &h));
+  EXPECT_EQ(h, BoundHandling::reflect);
+  EXPECT_STREQ(bound_handling_to_string(BoundHandling::clamp), "clamp");
+  EXPECT_EQ(bound_handling_names(), (std::vector<std::string>{"clamp", "reflect"}));
 }
 
 TEST(OptimiserSettings, PsoNloptAndStopBadValuesNameTheField) {
@@ -83,7 +91,7 @@ TEST(OptimiserSettings, PsoNloptAndStopBadValuesNameTheField) {
     s.pso.c2 = -2.0;
     expect_rejects([&] { make_optimizer("pso", s); }, "pso.c2");
     s = OptimizerSettings{};
-    s.pso.bound_handling = "";
+    s.pso.bound_handling = static_cast<BoundHandling>(-1);
     expect_rejects([&] { make_optimizer("pso", s); }, "pso.bound_handling");
   }
   {

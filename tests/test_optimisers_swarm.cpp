@@ -1,4 +1,4 @@
-// ASPSO and standard PSO (SPEC §7): the pieces against their formulas and independent
+// ASPSO and standard PSO (method.md §7.2–§7.4): the pieces against their formulas and independent
 // implementations, the state machine and DE branch on constructed landscapes, determinism
 // across seeds and thread counts, and exactness of early termination.
 #include <gtest/gtest.h>
@@ -160,7 +160,7 @@ TEST(PsoPieces, InertiaFallsLinearly) {
 // ---------------------------------------------------------------- whole runs
 
 TEST(SwarmRuns, RecordsAreConsistentAndBudgetIsExact) {
-  for (const std::string bounds : {"clamp", "reflect"}) {
+  for (const BoundHandling bounds : {BoundHandling::clamp, BoundHandling::reflect}) {
     AspsoSettings s;
     s.bound_handling = bounds;
     s.threads = 1;
@@ -170,7 +170,7 @@ TEST(SwarmRuns, RecordsAreConsistentAndBudgetIsExact) {
     EXPECT_EQ(f.calls(), evals);
     EXPECT_EQ(r.evaluations, evals);
     EXPECT_EQ(r.stop_reason, "max_evaluations");
-    EXPECT_FALSE(f.out_of_box()) << bounds;
+    EXPECT_FALSE(f.out_of_box()) << bound_handling_to_string(bounds);
     ASSERT_EQ(r.log.size(), r.iterations + 1);
     EXPECT_EQ(r.iterations, 16u);  // 60 + 15·60 = 960: 15 full moves, then one of 40
     EXPECT_EQ(r.log.back().evaluations, evals);
@@ -252,7 +252,7 @@ TEST(SwarmRuns, EarlyTerminationIsExactAndSavesWork) {
 }
 
 TEST(SwarmRuns, AllFourStatesOnRastrigin) {
-  // SPEC §7: θ = 0.3/0.05 visits all four states on the usual 15-D test functions.
+  // method.md §7.3: θ = 0.3/0.05 visits all four states on the usual 15-D test functions.
   std::set<std::string> seen;
   AspsoSettings s;
   s.threads = 1;

@@ -61,6 +61,9 @@ std::vector<ArmModel> arms() {
   std::vector<ArmModel> out = {test::ur3_nominal()};
   unsigned seed = 11;
   for (int n : {1, 2, 3, 5, 7}) out.push_back(test::random_arm(n, seed++));
+  // Arms no DH table describes: every placement and axis kind, placed inertial frames.
+  for (int n : {1, 2, 3, 6, 7})
+    for (unsigned s : {3u, 11u}) out.push_back(test::random_placed_arm(n, s));
   return out;
 }
 

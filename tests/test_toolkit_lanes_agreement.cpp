@@ -218,32 +218,14 @@ TEST(LanesAgreement, TheHorizonsRules) {
 
 // A random arm of n links with a scenario of the paper's kind and every law's hand-set gains.
 Experiment random_arm_experiment(int n) {
-  Experiment x = load_short("paper.toml", 0.2);
-  x.nominal = test::random_arm(n, 100 + static_cast<unsigned>(n));
-  Perturbation p;
-  p.mass_factor = Eigen::VectorXd::Constant(n, 1.15);
-  p.inertia_factor = Eigen::VectorXd::Constant(n, 0.9);
-  x.true_model = perturbed(x.nominal, p);
-  Scenario& s = x.scenario;
-  SineComponent c{Eigen::VectorXd::Constant(n, 0.3), Eigen::VectorXd::LinSpaced(n, 1.0, 3.0),
-                  Eigen::VectorXd::LinSpaced(n, 0.0, 0.5)};
-  s.reference = Reference(Eigen::VectorXd::LinSpaced(n, -0.2, 0.2), {c});
-  s.initial_error = Eigen::VectorXd::LinSpaced(n, 0.03, -0.02);
-  s.initial_rate_error = Eigen::VectorXd::Zero(n);
-  s.loads.disturbance.amplitude = Eigen::VectorXd::Constant(n, 0.5);
-  s.loads.disturbance.omega = Eigen::VectorXd::Constant(n, 3.0);
-  s.loads.disturbance.phase = Eigen::VectorXd::Zero(n);
+  Experiment x =
+      test::on_arm(load_short("paper.toml", 0.2), test::random_arm(n, 100 + static_cast<unsigned>(n)), 1.15, 0.9);
   Impact imp;
   imp.time = 0.1;
   imp.amplitude = Eigen::VectorXd::Constant(n, 1.0);
-  s.loads.disturbance.impacts = {imp};
-  x.metrics.impact_times = s.impact_times();
+  x.scenario.loads.disturbance.impacts = {imp};
+  x.metrics.impact_times = x.scenario.impact_times();
   x.metrics.pre_impact_window = 0.05;
-  for (auto& [law, spec] : x.controllers) {  // every per-joint gain: its first value on all n joints
-    const std::vector<ParameterInfo>& table = law_parameters(law);
-    for (std::size_t i = 0; i < table.size(); ++i)
-      if (Eigen::VectorXd* v = parameter_slot(spec, i).vector) *v = Eigen::VectorXd::Constant(n, (*v)[0]);
-  }
   return x;
 }
 

@@ -1,22 +1,18 @@
 #include "armtune/optimisers/aspso.hpp"
 
+#include "armtune/config/enum_names.hpp"
 #include "armtune/optimisers/swarm_core.hpp"
 
 namespace armtune {
 
-const char* to_string(SwarmState state) {
-  switch (state) {
-    case SwarmState::exploration:
-      return "exploration";
-    case SwarmState::exploitation:
-      return "exploitation";
-    case SwarmState::convergence:
-      return "convergence";
-    case SwarmState::stagnation:
-      return "stagnation";
-  }
-  return "-";
-}
+namespace {
+constexpr EnumName<SwarmState> kSwarmStates[] = {{SwarmState::exploration, "exploration"},
+                                                 {SwarmState::exploitation, "exploitation"},
+                                                 {SwarmState::convergence, "convergence"},
+                                                 {SwarmState::stagnation, "stagnation"}};
+}  // namespace
+
+const char* to_string(SwarmState state) { return enum_to_string(kSwarmStates, state); }
 
 SwarmState aspso_state(double d_hat, std::size_t stall_count, const AspsoSettings& settings) {
   if (d_hat > settings.theta_hi) return SwarmState::exploration;
@@ -29,20 +25,10 @@ SwarmCoefficients aspso_coefficients(double d_hat, const AspsoSettings& s) {
           s.c2_max - (s.c2_max - s.c2_min) * d_hat};
 }
 
-AspsoOptimizer::AspsoOptimizer(const AspsoSettings& settings) : settings_(settings) {
-  settings_.validate();
-}
+AspsoOptimizer::AspsoOptimizer(const AspsoSettings& settings) : settings_(settings) { settings_.validate(); }
 
-OptimizationResult AspsoOptimizer::minimize(const Objective& objective, const StopCriteria& stop,
-                                            std::uint64_t seed, const IterationCallback& cb) {
-  SwarmConfig config;
-  config.swarm_size = settings_.swarm_size;
-  config.velocity_clamp = settings_.velocity_clamp;
-  config.bound_handling = parse_bound_handling(settings_.bound_handling, "aspso.bound_handling");
-  config.early_termination = settings_.early_termination;
-  config.threads = settings_.threads;
-  config.mutate_fraction = settings_.mutate_fraction;
-  config.de_F = settings_.de_F;
+OptimizationResult AspsoOptimizer::minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                                            const IterationCallback& cb) {
   const AspsoSettings s = settings_;
   auto planner = [s](const SwarmStatus& status) {
     const SwarmState state = aspso_state(status.diversity, status.stall_count, s);
@@ -55,7 +41,7 @@ OptimizationResult AspsoOptimizer::minimize(const Objective& objective, const St
     move.mutate = state == SwarmState::stagnation;
     return move;
   };
-  return run_swarm(objective, stop, seed, cb, config, planner);
+  return run_swarm(objective, stop, seed, cb, settings_, planner, DeMutation{s.mutate_fraction, s.de_F});
 }
 
 }  // namespace armtune

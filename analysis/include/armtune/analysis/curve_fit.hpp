@@ -1,4 +1,4 @@
-// Ceres least-squares fits of sensitivity curves (SPEC §8 "Boundary-layer sensitivity"):
+// Ceres least-squares fits of sensitivity curves (method.md §8.3):
 // e.g. steady MAE or chattering amplitude y against a boundary-layer width x (δ or Φ).
 //
 // Models (selected by name):
@@ -23,19 +23,29 @@
 
 namespace armtune {
 
+template <class S>
+class FieldTable;
+
 enum class CurveModel { power, loglinear, powerlaw };
 
-// "power" | "loglinear" | "powerlaw"; anything else throws std::invalid_argument listing them.
+// The models' one string table (curve_models.cpp): "power" | "loglinear" | "powerlaw".
+std::vector<std::string> curve_model_names();
+// A name of the table; anything else throws std::invalid_argument listing them.
 CurveModel curve_model_from_name(const std::string& name);
 std::string curve_model_name(CurveModel model);
+// The robust losses FitSettings::loss may name: "none" | "huber" | "cauchy".
+const std::vector<std::string>& robust_loss_names();
 // Parameter names in order: power {a, b, c}, loglinear {a, b}, powerlaw {b, c}.
 std::vector<std::string> curve_model_parameters(CurveModel model);
 // ŷ(x) for the parameters in that order; x > 0.
 double curve_model_value(CurveModel model, const std::vector<double>& theta, double x);
 // ∂ŷ/∂θ at x (same order as theta).
-std::vector<double> curve_model_gradient(CurveModel model, const std::vector<double>& theta,
-                                         double x);
+std::vector<double> curve_model_gradient(CurveModel model, const std::vector<double>& theta, double x);
 
+// The settings a sweep reads from its config ([sweep_boundary.fit]: model, loss, loss_scale,
+// exponent_min, exponent_max, max_iterations) are described once in fit_fields(); every key is
+// required there, so the initialisers are what a direct caller of fit_curve gets (they equal
+// configs/paper.toml).
 struct FitSettings {
   std::string model = "power";  // see above
   std::string loss = "none";    // "none" | "huber" | "cauchy"
@@ -51,6 +61,10 @@ struct FitSettings {
   std::vector<double> initial;
   int max_iterations = 200;  // Ceres iterations, ≥ 1
 };
+
+// model, loss, loss_scale, exponent_min < exponent_max, max_iterations (include
+// armtune/config/fields.hpp to use it); fit_curve checks these and the rest.
+const FieldTable<FitSettings>& fit_fields();
 
 // Pointwise confidence band of the fitted curve.
 struct ConfidenceBand {

@@ -1,4 +1,4 @@
-// Standard PSO baseline (SPEC §7): the swarm loop of swarm_core.hpp (same initialisation,
+// Standard PSO baseline (method.md §7.4): the swarm loop of swarm_core.hpp (same initialisation,
 // velocity clamp, bound handling and budget as ASPSO) with a linearly falling inertia and fixed
 // c1, c2, and no DE move. Records carry d̂ (for comparison), state "-", w, c1, c2.
 #pragma once
@@ -20,8 +20,8 @@ class PsoOptimizer final : public Optimizer {
  public:
   // settings: validated here (std::invalid_argument on a bad field).
   explicit PsoOptimizer(const PsoSettings& settings);
-  OptimizationResult minimize(const Objective& objective, const StopCriteria& stop,
-                              std::uint64_t seed, const IterationCallback& cb = {}) override;
+  OptimizationResult minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
+                              const IterationCallback& cb = {}) override;
   std::string name() const override { return "pso"; }
   const PsoSettings& settings() const { return settings_; }
 

@@ -1,5 +1,5 @@
 // The [tuning] table of an experiment config: the optimiser, its settings, the stopping rule
-// and the parameter space (SPEC §6–7). Every value validated on load.
+// and the parameter space (method.md §6.5, §7). Every value validated on load.
 #pragma once
 
 #include <string>
@@ -14,10 +14,9 @@ struct TuningConfig {
   std::string optimizer;     // a name of optimizer_names()
   StopCriteria stop;
   OptimizerSettings settings;
-  std::size_t threads = 0;   // 0 = every core
+  std::size_t threads = 0;  // 0 = every core
   ParameterSpace space;
 };
-
 
 // Applies the command-line choices over a loaded config (empty/0 = keep); validates again.
 void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t budget, long threads);

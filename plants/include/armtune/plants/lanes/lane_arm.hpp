@@ -4,11 +4,12 @@
 // frame, which is the joint frame rotated by q_k + theta_offset_k about that z axis. Lane-
 // invariant: every lane of a batch simulates the same arm.
 //
-// lane_arm(model) is the ONE place that knows the arm description: it turns today's standard
-// DH table into placements (frame k+1 = frame k · Rot_z(θ) Trans_z(d) Trans_x(a) Rot_x(α), so
-// joint k+1 sits at Trans_z(d_k) Trans_x(a_k) Rot_x(α_k) in link k's frame). An arm described by
-// general joint placements and axes needs only another version of that function (an axis other
-// than z is folded into the placement rotation and the link's mass properties).
+// lane_arm(model) is the ONE place that reads the arm model (arm_model.hpp: any DH or URDF arm).
+// A joint axis other than +z is folded in: with A_k a rotation taking e_z to joint k's axis,
+// Rot(axis, θ) = A_k Rot_z(θ) A_kᵀ, so the lane link frame L_k A_k turns about its own z and
+// joint k's lane placement is A_{k−1}ᵀ · placement_k · A_k; link k's mass properties move into
+// that frame likewise. For z axes (every DH arm) A_k is the identity and the placements keep
+// their bits; for x and y axes A_k is a permutation (exact); for others it is computed.
 #pragma once
 
 #include <vector>
@@ -25,8 +26,8 @@ struct LaneArm {
   LaneArmView view() const;
 };
 
-// The placement form of a DH arm (see the file comment). Throws std::invalid_argument for an
-// empty model or an armature vector whose size is neither 0 nor n.
+// The lane form of an arm (see the file comment). Throws std::invalid_argument for an empty
+// model, links not matching joints or an armature vector whose size is neither 0 nor n.
 LaneArm lane_arm(const ArmModel& model);
 
 }  // namespace armtune::lanes
