@@ -2,8 +2,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/lanes/lane_batch.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
 #include "load.hpp"
@@ -17,11 +19,41 @@ namespace {
 struct SimulateOptions {
   ExperimentArgs x;
   std::string out = "out/simulate";
+  long lanes = -1;
   bool plots = false;
 };
 
+// J and the cost terms through the lane kernel — the bits a tuning run with lanes computed for
+// the same θ (docs/lanes.md) — on a second thread while the scalar path records the signals.
+struct LaneJ {
+  std::string target = "scalar";
+  int lanes = 1;
+  RunResult result;
+  std::thread thread;
+};
+
+void start_lane_run(const Experiment& x, long lanes, LaneJ& out) {
+  if (lanes == 1 || !lanes::lanes_unsupported(x.plant, x.selected()).empty()) return;
+  lanes::LaneOptions options;
+  options.lanes = static_cast<int>(lanes);
+  auto batch = std::make_shared<lanes::LaneBatch>(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost,
+                                                  x.selected(), options);
+  out.target = batch->target_name();
+  out.lanes = batch->lanes();
+  out.thread = std::thread([&x, batch, &out] { out.result = lanes::run_all(*batch, {x.selected()}).front(); });
+}
+
 int run_simulate(const SimulateOptions& o) {
-  const Experiment x = load_config(o.x).x;
+  const Loaded l = load_config(o.x);
+  const Experiment& x = l.x;
+  long lanes = l.tuning ? l.tuning->lanes : 0;
+  if (o.lanes != -1) {
+    TuningConfig t;
+    override_lanes(t, o.lanes);
+    lanes = t.lanes;
+  }
+  LaneJ lane;
+  start_lane_run(x, lanes, lane);
   ClosedLoop loop = x.make_loop();
   RunOptions ro;
   ro.record = true;
@@ -30,7 +62,12 @@ int run_simulate(const SimulateOptions& o) {
   Progress progress("simulate " + law + " on the " + plant + " plant, " +
                     std::to_string(x.scenario.horizon).substr(0, 5) + " s");
   ro.progress = [&](double f) { progress.update(f); };
-  const RunResult r = loop.run(x.selected(), ro);
+  RunResult r = loop.run(x.selected(), ro);
+  if (lane.thread.joinable()) {
+    lane.thread.join();
+    r.J = lane.result.J;
+    r.cost = lane.result.cost;
+  }
   const double wall = progress.elapsed();
   progress.done(run_status_to_string(r.status));
 
@@ -38,6 +75,7 @@ int run_simulate(const SimulateOptions& o) {
   rec["params_file"] = o.x.params;
   rec["parameters"] = params_json(x.selected(), x.nominal.dof());
   rec.update(result_json(r));
+  rec["simd"] = {{"target", lane.target}, {"lanes", lane.lanes}};
   rec["wall_seconds"] = wall;
   rec["us_per_tick"] = r.ticks > 0 ? 1e6 * wall / static_cast<double>(r.ticks) : 0.0;
   write_file_atomic(o.out + "/timeseries.csv", timeseries_csv(r.trace));
@@ -69,6 +107,7 @@ void register_simulate(Registry& r) {
   CLI::App* sub = r.app->add_subcommand("simulate", "Run the closed loop of one controller on the configured scenario");
   add_experiment_options(sub, o->x, true);
   sub->add_option("--out", o->out, "Output directory (record.json, timeseries.csv)")->capture_default_str();
+  add_lanes_option(sub, o->lanes);
   sub->add_flag("--plots", o->plots, "Write PNG figures (gnuplot): tracking, errors, torques");
   r.add(sub, [o] { return run_simulate(*o); });
 }

@@ -22,6 +22,7 @@ struct StudyOptions {
   std::size_t budget = 0;
   long seed_base = -1;
   long threads = 0;
+  long lanes = -1;
   std::string out = "out/study";
   bool plots = false;
 };
@@ -40,6 +41,7 @@ int run_study(const StudyOptions& o) {
   if (o.seed_base >= 0) sc.seed_base = static_cast<std::uint64_t>(o.seed_base);
   TuningConfig base = *l.tuning;
   override_tuning(base, "", o.budget, o.threads);
+  override_lanes(base, o.lanes);
 
   const nlohmann::json settings = run_settings(l.x, base, {{"seed_base", sc.seed_base}});
   const std::string fp = settings_fingerprint(settings);
@@ -136,6 +138,7 @@ void register_study(Registry& r) {
   sub->add_option("--seed-base", o->seed_base, "Seed base S (default: study.seed_base, else the config's seed)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
+  add_lanes_option(sub, o->lanes);
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot.png (Fig. 15) and convergence.png (Fig. 14)");

@@ -23,6 +23,7 @@ struct TuneOptions {
   long seed = -1;
   std::size_t budget = 0;
   long threads = 0;
+  long lanes = -1;
   std::string out = "out/tune";
   bool plots = false;
 };
@@ -32,6 +33,7 @@ int run_tune(const TuneOptions& o) {
   if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune tune needs a [tuning] table)");
   TuningConfig& t = *l.tuning;
   override_tuning(t, o.optimizer, o.budget, o.threads);
+  override_lanes(t, o.lanes);
   const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : l.x.seed;
   const TuneResult res = tune(l.x, t, seed, /*progress=*/true);
 
@@ -74,6 +76,7 @@ void register_tune(Registry& r) {
   sub->add_option("--budget", o->budget,
                   "Evaluation budget (default: tuning.budget; given here it replaces the iteration cap)");
   sub->add_option("--threads", o->threads, "Evaluation threads (default: tuning.threads; 0 = every core)");
+  add_lanes_option(sub, o->lanes);
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");

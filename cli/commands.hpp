@@ -1,11 +1,10 @@
 // The armtune command line: one file per command, each registering its sub-command here.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "armtune/config/config.hpp"
 
@@ -25,6 +24,7 @@ struct Registry {
 void register_dynamics(Registry& r);
 void register_export_mjcf(Registry& r);
 void register_simulate(Registry& r);
+void register_evaluate(Registry& r);
 void register_compare(Registry& r);
 void register_tune(Registry& r);
 void register_verify_bounds(Registry& r);
@@ -46,6 +46,9 @@ void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controll
 
 // Adds `--plant analytic|ode` (the plant kinds of plants/plant.hpp), stored in `plant`.
 void add_plant_option(CLI::App* sub, std::string& plant);
+
+// Adds `--lanes N` (-1 when absent: keep tuning.lanes; validated by override_lanes).
+void add_lanes_option(CLI::App* sub, long& lanes);
 
 // Adds the common `--set key=value` option (repeatable) to a sub-command.
 void add_set_option(CLI::App* sub, std::vector<std::string>& sets);

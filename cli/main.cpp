@@ -18,6 +18,12 @@ void add_plant_option(CLI::App* sub, std::string& plant) {
       ->check(CLI::IsMember(plant_kind_names()));
 }
 
+void add_lanes_option(CLI::App* sub, long& lanes) {
+  sub->add_option("--lanes", lanes,
+                  "SIMD lanes per thread: 1 = scalar path, 0 = one vector of the widest target this CPU runs "
+                  "(default: tuning.lanes; docs/lanes.md)");
+}
+
 void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller) {
   sub->add_option("--config", a.config, "Experiment config (TOML), e.g. configs/default.toml")->required();
   add_plant_option(sub, a.plant);
@@ -39,6 +45,7 @@ int main(int argc, char** argv) {
   register_dynamics(reg);
   register_export_mjcf(reg);
   register_simulate(reg);
+  register_evaluate(reg);
   register_compare(reg);
   register_tune(reg);
   register_verify_bounds(reg);

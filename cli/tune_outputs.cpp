@@ -39,13 +39,17 @@ TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, 
   TuneResult res;
   res.threads = resolve_threads(t.threads);
   TuningCost cost(x, t.space, res.threads);
+  cost.use_lanes(t.lanes);
+  res.simd_target = cost.simd_target();
+  res.lanes = cost.lanes();
   OptimizerSettings settings = t.settings;
   settings.aspso.threads = res.threads;
   settings.pso.threads = res.threads;
   std::unique_ptr<Optimizer> opt = make_optimizer(t.optimizer, settings);
   const std::string label = progress_label.empty() ? "tune " + t.optimizer : progress_label;
   Progress p(label + " (" + std::to_string(t.space.dimension()) + "-D, budget " +
-             std::to_string(t.stop.max_evaluations) + ", " + std::to_string(res.threads) + " threads)");
+             std::to_string(t.stop.max_evaluations) + ", " + std::to_string(res.threads) + " threads, " +
+             res.simd_target + " × " + std::to_string(res.lanes) + " lanes)");
   IterationCallback cb;
   if (progress) {
     cb = [&](const IterationRecord& r) {
@@ -108,6 +112,7 @@ nlohmann::json tune_record(const Experiment& x, const TuningConfig& t, const Tun
   rec["stop_reason"] = r.opt.stop_reason;
   rec["wall_seconds"] = r.opt.wall_seconds;
   rec["threads"] = r.threads;
+  rec["simd"] = {{"target", r.simd_target}, {"lanes", r.lanes}};
   rec["early_termination"] = {{"tick_fraction_simulated", r.tick_fraction},
                               {"evaluations_stopped_early", r.truncated},
                               {"evaluations_diverged", r.diverged}};

@@ -1,10 +1,9 @@
 // One tuning run and its outputs, shared by `tune`, `study` and `sweep-weights`.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "armtune/optimisers/optimizer.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
@@ -16,10 +15,12 @@ namespace armtune::cli {
 
 struct TuneResult {
   OptimizationResult opt;
-  RunResult best_run;         // the best θ re-simulated with signals and metrics
+  RunResult best_run;          // the best θ re-simulated with signals and metrics
   double tick_fraction = 1.0;  // simulated / full control ticks (early-termination saving)
   long evaluations = 0, truncated = 0, diverged = 0;
   std::size_t threads = 1;
+  std::string simd_target = "scalar";  // the lane kernels' SIMD target, or "scalar" (lanes = 1)
+  int lanes = 1;                       // lanes per thread
 };
 
 // Runs t.optimizer on the experiment's cost from `seed`; progress lines on stderr when asked.

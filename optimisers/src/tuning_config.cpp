@@ -27,4 +27,12 @@ void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t 
   if (threads > 0) t.threads = static_cast<std::size_t>(threads);
 }
 
+void override_lanes(TuningConfig& t, long lanes) {
+  if (lanes == -1) return;
+  if (lanes < 0 || lanes > kMaxLanes)
+    throw ConfigError("--lanes = " + std::to_string(lanes) + ": must be in [0, " + std::to_string(kMaxLanes) +
+                      "] (1 = scalar path, 0 = one vector of the widest SIMD target)");
+  t.lanes = static_cast<int>(lanes);
+}
+
 }  // namespace armtune

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "armtune/config/enum_names.hpp"
+#include "tuning_cost_lanes.hpp"
 
 namespace armtune {
 
@@ -51,15 +52,19 @@ ControllerSpec TuningCost::spec_at(const double* x) const {
   return spec;
 }
 
+void TuningCost::count_run(const RunResult& r, long full_ticks) const {
+  ticks_simulated_ += r.ticks;
+  ticks_full_ += full_ticks;
+  if (r.diverged()) ++diverged_;
+}
+
 RunResult TuningCost::run_member(std::size_t member, std::size_t worker, const ControllerSpec& spec,
                                  double bound) const {
   RunOptions options;
   options.bound = bound;
   ClosedLoop& loop = *loops_[worker][member];
   RunResult r = loop.run(spec, options);
-  ticks_simulated_ += r.ticks;
-  ticks_full_ += loop.ticks();
-  if (r.diverged()) ++diverged_;
+  count_run(r, loop.ticks());
   return r;
 }
 
@@ -68,37 +73,67 @@ RunResult TuningCost::run_member(std::size_t member, std::size_t worker, const C
 // own lower bound passes bound (max, and a single member) or K·bound − Σ_{j<k} J_j (mean of K > 1,
 // widened by a relative 1e-12 so that the rounding of that difference can never prune an
 // aggregate <= bound). A stopped member proves the aggregate > bound, so the evaluation stops.
-Evaluation TuningCost::evaluate(const double* x, double bound, std::size_t worker) const {
-  if (worker >= loops_.size()) throw std::out_of_range("TuningCost::evaluate: worker index out of range");
-  const ControllerSpec spec = spec_at(x);
+double TuningCost::member_bound(const Progress& p, double bound) const {
   const std::size_t K = members_.size();
+  if (aggregate_ != EnsembleAggregate::mean || K == 1 || !std::isfinite(bound)) return bound;
   const double k_members = static_cast<double>(K);
-  const bool mean = aggregate_ == EnsembleAggregate::mean;
-  double sum = 0.0, worst = 0.0;
-  ++evaluations_;
-  for (std::size_t k = 0; k < K; ++k) {
-    double member_bound = bound;
-    if (mean && K > 1 && std::isfinite(bound)) {
-      member_bound = k_members * bound - sum;
-      member_bound += 1e-12 * (std::abs(member_bound) + k_members * std::abs(bound) + sum);
-    }
-    const RunResult r = run_member(k, worker, spec, member_bound);
-    sum += r.J;
-    worst = std::max(worst, r.J);
-    const double lower = mean ? sum / k_members : worst;
-    if (r.truncated() || (k + 1 < K && lower > bound)) {
-      ++truncated_;
-      return Evaluation{std::max(lower, std::nextafter(bound, std::numeric_limits<double>::infinity())), true};
-    }
-  }
-  return Evaluation{mean ? sum / k_members : worst, false};
+  double b = k_members * bound - p.sum;
+  b += 1e-12 * (std::abs(b) + k_members * std::abs(bound) + p.sum);
+  return b;
 }
 
+bool TuningCost::member_done(Progress& p, const RunResult& r, double bound, Evaluation* out) const {
+  const std::size_t K = members_.size();
+  const bool mean = aggregate_ == EnsembleAggregate::mean;
+  p.sum += r.J;
+  p.worst = std::max(p.worst, r.J);
+  const double lower = mean ? p.sum / static_cast<double>(K) : p.worst;
+  ++p.member;
+  if (r.truncated() || (p.member < K && lower > bound)) {
+    ++truncated_;
+    *out = Evaluation{std::max(lower, std::nextafter(bound, std::numeric_limits<double>::infinity())), true};
+    return true;
+  }
+  if (p.member < K) return false;
+  *out = Evaluation{lower, false};
+  return true;
+}
+
+Evaluation TuningCost::evaluate(const double* x, double bound, std::size_t worker) const {
+  if (worker >= loops_.size()) throw std::out_of_range("TuningCost::evaluate: worker index out of range");
+  Evaluation out;
+  if (!lanes_.empty()) {  // the same kernel as every batch (bit-identical J)
+    PointQueue queue;
+    queue.points = x;
+    queue.bounds = &bound;
+    queue.out = &out;
+    queue.count = 1;
+    queue.dimension = dimension();
+    evaluate_queue(queue, worker);
+    return out;
+  }
+  const ControllerSpec spec = spec_at(x);
+  ++evaluations_;
+  Progress p;
+  while (!member_done(p, run_member(p.member, worker, spec, member_bound(p, bound)), bound, &out)) {
+  }
+  return out;
+}
+
+// With lanes on, the recorded scalar run gives the signals and metrics, the lane kernel J and the
+// cost terms (the bits every evaluation saw; they agree with the scalar run's to rounding).
 RunResult TuningCost::evaluate_detailed(const double* x) const {
   RunOptions options;
   options.record = true;
   options.decimation = members_.front()->decimation;
-  return loops_.front().front()->run(spec_at(x), options);
+  const ControllerSpec spec = spec_at(x);
+  RunResult r = loops_.front().front()->run(spec, options);
+  if (!lanes_.empty()) {
+    const RunResult exact = run_exact(0, spec);
+    r.J = exact.J;
+    r.cost = exact.cost;
+  }
+  return r;
 }
 
 std::vector<RunResult> TuningCost::evaluate_members(const double* x) const {
@@ -109,6 +144,11 @@ std::vector<RunResult> TuningCost::evaluate_members(const double* x) const {
     options.record = true;
     options.decimation = members_[k]->decimation;
     out.push_back(loops_.front()[k]->run(spec, options));
+    if (!lanes_.empty()) {
+      const RunResult exact = run_exact(k, spec);
+      out.back().J = exact.J;
+      out.back().cost = exact.cost;
+    }
   }
   return out;
 }

@@ -183,6 +183,16 @@ RunResult LaneBatch::take(int lane) {
   return impl_->result_of(impl_->ended[static_cast<std::size_t>(lane)]);
 }
 
+std::string lanes_unsupported(const PlantSettings& plant, const ControllerSpec& spec) {
+  if (plant.kind != PlantKind::analytic)
+    return std::string("plant.kind = \"") + plant_kind_to_string(plant.kind) +
+           "\" (the lane kernel simulates the analytic plant)";
+  if (const auto* p = std::get_if<RbfIitsmcParams>(&spec.params))
+    if (p->fractional_settings().method == "grunwald_letnikov")
+      return "fractional.method = \"grunwald_letnikov\" (the lane kernel runs the Oustaloup filters)";
+  return "";
+}
+
 std::vector<RunResult> run_all(LaneBatch& batch, const std::vector<ControllerSpec>& specs,
                                const std::vector<double>& bounds, bool refill) {
   if (!bounds.empty() && bounds.size() != specs.size())

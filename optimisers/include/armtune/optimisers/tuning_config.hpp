@@ -11,14 +11,20 @@ namespace armtune {
 
 struct TuningConfig {
   Law law = Law::rbf_iitsmc;  // the law whose parameters are tuned
-  std::string optimizer;     // a name of optimizer_names()
+  std::string optimizer;      // a name of optimizer_names()
   StopCriteria stop;
   OptimizerSettings settings;
   std::size_t threads = 0;  // 0 = every core
+  int lanes = 0;  // SIMD lanes per thread (docs/lanes.md): 1 = scalar path, 0 = one vector of the widest target
   ParameterSpace space;
 };
 
 // Applies the command-line choices over a loaded config (empty/0 = keep); validates again.
 void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t budget, long threads);
+
+// Largest lane count a config or --lanes may ask for.
+inline constexpr int kMaxLanes = 256;
+// --lanes over a loaded config: -1 = keep, else in [0, kMaxLanes] (ConfigError naming the flag).
+void override_lanes(TuningConfig& t, long lanes);
 
 }  // namespace armtune

@@ -3,6 +3,7 @@
 // (toolkit/parameter_space.hpp), never in an optimiser.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <limits>
 
@@ -14,6 +15,21 @@ struct Evaluation {
   // so a caller that only compares against the bound can never be misled (SPEC §6).
   double value = std::numeric_limits<double>::infinity();
   bool truncated = false;
+};
+
+// A batch of points that workers take one at a time (BatchEvaluator with an objective that runs
+// in SIMD lanes: each worker keeps its lanes full from the shared batch, method.md §7).
+struct PointQueue {
+  const double* points = nullptr;  // count × dimension, row-major, normalised
+  const double* bounds = nullptr;  // count
+  Evaluation* out = nullptr;       // count; out[i] belongs to point i
+  std::size_t count = 0, dimension = 0;
+  std::atomic<std::size_t> next{0};
+  // The next point's index, or false when the batch is exhausted.
+  bool take(std::size_t* index) {
+    *index = next.fetch_add(1, std::memory_order_relaxed);
+    return *index < count;
+  }
 };
 
 class Objective {
@@ -28,6 +44,15 @@ class Objective {
   // with different worker indices may run concurrently; the same x gives the same result for
   // any worker. Must be finite (a diverging run returns a documented finite penalty).
   virtual Evaluation evaluate(const double* x, double bound, std::size_t worker) const = 0;
+  // Whether evaluate_queue() evaluates several points at once (SIMD lanes); then BatchEvaluator
+  // hands each worker the whole queue instead of one point at a time.
+  virtual bool batches_points() const { return false; }
+  // Evaluates points taken from `queue` until it is exhausted, as worker `worker`; every result
+  // must equal evaluate(point, bound, worker)'s for the same objective. Default: one at a time.
+  virtual void evaluate_queue(PointQueue& queue, std::size_t worker) const {
+    std::size_t i = 0;
+    while (queue.take(&i)) queue.out[i] = evaluate(queue.points + i * queue.dimension, queue.bounds[i], worker);
+  }
 };
 
 }  // namespace armtune

@@ -2,7 +2,8 @@
 // the law's parameters — one run of the experiment's scenario, or an ensemble of scenarios
 // (method.md §6.6: J(θ) = the mean or the max of the members' J, each member its own scenario,
 // plant and perturbation; the law and its untuned values are the experiment's).
-// Thread-safe by construction: worker w owns closed loops w (one per member).
+// Thread-safe by construction: worker w owns closed loops w (one per member), and with lanes its
+// lane batches w (one per member the lane kernel simulates; docs/lanes.md).
 #pragma once
 
 #include <atomic>
@@ -16,6 +17,10 @@
 #include "armtune/toolkit/parameter_space.hpp"
 
 namespace armtune {
+
+namespace lanes {
+class LaneBatch;
+}
 
 // How the members' costs combine into J(θ) (method.md §6.6).
 enum class EnsembleAggregate { mean, max };
@@ -35,6 +40,21 @@ class TuningCost final : public Objective {
   TuningCost(const Experiment& experiment, std::vector<const Experiment*> members, EnsembleAggregate aggregate,
              ParameterSpace space, std::size_t workers);
 
+  ~TuningCost() override;
+
+  // Evaluates through SIMD lanes (toolkit/lanes, docs/lanes.md): lanes = 1 is the scalar path
+  // (ClosedLoop), 0 one vector of `target`, N > 1 at least N lanes (whole vectors); target "" =
+  // the widest this CPU runs. Members the lane kernel does not simulate (the ODE plant,
+  // Grünwald–Letnikov) stay on the scalar path. Every evaluation then runs in lanes, evaluate()
+  // included, so a θ's J has the same bits at any lane and thread count. Call before evaluating.
+  void use_lanes(int lanes, const std::string& target = "");
+  // "scalar", or the SIMD target of the lane batches ("sse2" | "avx2" | "avx512"), for records.
+  std::string simd_target() const;
+  // Lanes per worker and member 0 (1 on the scalar path).
+  int lanes() const;
+  bool batches_points() const override { return !lanes_.empty(); }
+  void evaluate_queue(PointQueue& queue, std::size_t worker) const override;
+
   std::size_t dimension() const override { return space_.dimension(); }
   std::size_t max_workers() const override { return loops_.size(); }
   // J at normalised x. With a finite bound the runs stop as soon as the aggregate's lower bound
@@ -49,6 +69,9 @@ class TuningCost final : public Objective {
   std::vector<RunResult> evaluate_members(const double* x) const;
   // The controller spec at x.
   ControllerSpec spec_at(const double* x) const;
+  // Member k's J through the lanes when they are on (a one-lane batch run), else the scalar
+  // path: the value evaluate() aggregates (worker 0).
+  RunResult run_exact(std::size_t member, const ControllerSpec& spec) const;
 
   const ParameterSpace& space() const { return space_; }
   std::size_t members() const { return members_.size(); }
@@ -62,13 +85,24 @@ class TuningCost final : public Objective {
   long truncated() const { return truncated_.load(); }
 
  private:
+  struct WorkerLanes;
+  // One evaluation's way through the members (method.md §6.6).
+  struct Progress {
+    std::size_t member = 0;
+    double sum = 0.0, worst = 0.0;
+  };
   RunResult run_member(std::size_t member, std::size_t worker, const ControllerSpec& spec, double bound) const;
+  void count_run(const RunResult& r, long full_ticks) const;
+  double member_bound(const Progress& p, double bound) const;
+  // Takes member p.member's result; true when the evaluation is done (*out written).
+  bool member_done(Progress& p, const RunResult& r, double bound, Evaluation* out) const;
 
   std::vector<const Experiment*> members_;
   EnsembleAggregate aggregate_;
   ParameterSpace space_;
   ControllerSpec base_;
   std::vector<std::vector<std::unique_ptr<ClosedLoop>>> loops_;  // [worker][member]
+  std::vector<std::unique_ptr<WorkerLanes>> lanes_;              // [worker]; empty = scalar path
   mutable std::atomic<long> ticks_simulated_{0}, ticks_full_{0}, evaluations_{0}, diverged_{0}, truncated_{0};
 };
 

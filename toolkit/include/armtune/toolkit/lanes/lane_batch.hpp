@@ -86,6 +86,10 @@ class LaneBatch {
   long lane_ticks_ = 0, busy_lane_ticks_ = 0;
 };
 
+// Why a LaneBatch cannot simulate this plant and law, "" when it can: the ODE plant and the
+// Grünwald–Letnikov integral run on the scalar path only.
+std::string lanes_unsupported(const PlantSettings& plant, const ControllerSpec& spec);
+
 // Every spec (with its bound; bounds empty = none) through the batch; results in the order of
 // specs. refill: a lane that ends takes the next spec at once; otherwise the next wave of lanes
 // starts only when every lane of the batch has ended (the idle baseline).

@@ -1,0 +1,185 @@
+// armtune evaluate: J and the per-joint metric summary at every point of a CSV (issue 13) — for
+// designs of experiments and for checking points found elsewhere. J goes through the same kernel
+// as `armtune tune` (SIMD lanes unless --lanes 1, docs/lanes.md), so a tuned θ gets the bits the
+// tuner saw; the status and the metrics come from the scalar path's recorded run of each row.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "armtune/config/format.hpp"
+#include "armtune/optimisers/batch_evaluator.hpp"
+#include "armtune/toolkit/parallel.hpp"
+#include "armtune/toolkit/run_record.hpp"
+#include "armtune/toolkit/tuning_cost.hpp"
+#include "commands.hpp"
+#include "load.hpp"
+
+namespace armtune::cli {
+
+namespace {
+
+struct EvaluateOptions {
+  ExperimentArgs x;
+  std::string points, out;
+  bool normalised = false;
+  long lanes = -1, threads = 0;
+};
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+    cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+  }
+  if (!line.empty() && line.back() == ',') cells.push_back("");
+  return cells;
+}
+
+// The rows of `file` as normalised points (row-major). A header of the space's tuned-coordinate
+// names (as in best_params.toml's record) is required for physical values and optional with
+// --normalised; its columns may come in any order but must name every coordinate once.
+std::vector<double> read_points(const std::string& file, const ParameterSpace& space, bool normalised) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file + ": cannot be read");
+  const std::vector<std::string> labels = space.labels();
+  const std::size_t D = labels.size();
+  const std::vector<const ParameterDef*> defs = space.tuned();
+  std::vector<std::size_t> column_of(D);  // CSV column of coordinate d
+  for (std::size_t d = 0; d < D; ++d) column_of[d] = d;
+  std::vector<double> points;
+  std::string line;
+  long row = 0;  // 1-based data row
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::vector<std::string> cells = split_csv_line(line);
+    const bool header = first && !cells.empty() && !cells[0].empty() &&
+                        (std::isalpha(static_cast<unsigned char>(cells[0][0])) || cells[0][0] == '_');
+    const std::string where = file + ": " + (header ? std::string("header") : "row " + std::to_string(row + 1));
+    if (cells.size() != D)
+      throw ConfigError(where + ": " + std::to_string(cells.size()) + " columns: must be " + std::to_string(D) + " (" +
+                        join(labels, ",") + ")");
+    if (header) {
+      first = false;
+      std::vector<bool> seen(D, false);
+      for (std::size_t c = 0; c < D; ++c) {
+        const auto it = std::find(labels.begin(), labels.end(), cells[c]);
+        if (it == labels.end() || seen[static_cast<std::size_t>(it - labels.begin())])
+          throw ConfigError(where + ", column " + std::to_string(c + 1) + ": \"" + cells[c] +
+                            "\": must be one of the tuned coordinates " + join(labels, ",") + ", each once");
+        seen[static_cast<std::size_t>(it - labels.begin())] = true;
+        column_of[static_cast<std::size_t>(it - labels.begin())] = c;
+      }
+      continue;
+    }
+    if (first && !normalised)
+      throw ConfigError(file + ": row 1: a header of the tuned coordinates (" + join(labels, ",") +
+                        ") must come first (or pass --normalised)");
+    first = false;
+    ++row;
+    std::vector<double> phys(D);
+    for (std::size_t d = 0; d < D; ++d) {
+      const std::size_t c = column_of[d];
+      const std::string col = ", column " + std::to_string(c + 1) + " (" + labels[d] + ")";
+      double v = 0.0;
+      std::size_t used = 0;
+      try {
+        v = std::stod(cells[c], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != cells[c].size() || !std::isfinite(v))
+        throw ConfigError(where + col + " = \"" + cells[c] + "\": must be a finite number");
+      const double lo = normalised ? 0.0 : defs[d]->lower, hi = normalised ? 1.0 : defs[d]->upper;
+      if (!(v >= lo && v <= hi))
+        throw ConfigError(where + col + " = " + format_number(v) + ": must be in [" + format_number(lo) + ", " +
+                          format_number(hi) + "]");
+      phys[d] = v;
+    }
+    const std::vector<double> x = normalised ? phys : space.to_normalised(phys);
+    points.insert(points.end(), x.begin(), x.end());
+  }
+  if (points.empty()) throw ConfigError(file + ": no rows (a header and one row per point)");
+  return points;
+}
+
+std::string evaluations_csv(const std::vector<Evaluation>& J, const std::vector<RunResult>& runs, int n) {
+  std::string s = "row,J,status";
+  for (int j = 1; j <= n; ++j)
+    for (const char* m : {"max_abs_e", "mae_ss", "chatter_pp", "max_abs_tau"})
+      s += "," + std::string(m) + std::to_string(j);
+  s += "\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    s += std::to_string(i + 1) + "," + format_exact(J[i].value) + "," + run_status_to_string(runs[i].status);
+    for (const JointMetrics& m : runs[i].metrics)
+      for (double v : {m.max_abs_e, m.mae_ss, m.chatter_pp, m.max_abs_tau}) s += "," + format_g(v, 10);
+    s += "\n";
+  }
+  return s;
+}
+
+int run_evaluate(const EvaluateOptions& o) {
+  Loaded l = load_config(o.x);
+  if (!l.tuning)
+    throw ConfigError(o.x.config + ": tuning: missing (armtune evaluate reads the tuned coordinates from it)");
+  TuningConfig t = *l.tuning;
+  override_tuning(t, "", 0, o.threads);
+  override_lanes(t, o.lanes);
+  const std::size_t D = t.space.dimension();
+  const std::vector<double> points = read_points(o.points, t.space, o.normalised);
+  const std::size_t count = points.size() / D;
+  const std::size_t threads = resolve_threads(t.threads, count);
+  TuningCost cost(l.x, t.space, threads);
+  cost.use_lanes(t.lanes);
+  std::vector<Evaluation> J(count);
+  const std::vector<double> bounds(count, std::numeric_limits<double>::infinity());
+  BatchEvaluator(cost, threads).evaluate(points.data(), bounds.data(), count, J.data());
+  // The status and metrics of each row: the scalar path's recorded run (signals dropped).
+  std::vector<RunResult> runs(count);
+  std::vector<ClosedLoop> loops;
+  for (std::size_t w = 0; w < threads; ++w) loops.push_back(l.x.make_loop());
+  ParallelRunner(threads).run(count, [&](std::size_t i, std::size_t w) {
+    RunOptions ro;
+    ro.record = true;
+    ro.decimation = l.x.decimation;
+    runs[i] = loops[w].run(cost.spec_at(points.data() + i * D), ro);
+    runs[i].trace = Trace{};
+  });
+  const std::string csv = evaluations_csv(J, runs, l.x.nominal.dof());
+  if (o.out.empty()) {
+    std::fputs(csv.c_str(), stdout);
+  } else {
+    write_file_atomic(o.out + "/evaluations.csv", csv);
+    std::fprintf(stderr, "evaluate: %zu points (%s × %d lanes, %zu threads); wrote %s/evaluations.csv\n", count,
+                 cost.simd_target().c_str(), cost.lanes(), threads, o.out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void register_evaluate(Registry& r) {
+  auto o = std::make_shared<EvaluateOptions>();
+  CLI::App* sub = r.app->add_subcommand("evaluate", "J and per-joint metrics at every point of a CSV");
+  sub->add_option("--config", o->x.config, "Experiment config with a [tuning] table (the tuned coordinates)")
+      ->required();
+  sub->add_option("--points", o->points,
+                  "CSV: a header of tuned-coordinate names (as in best_params.toml's record) and physical "
+                  "values, or with --normalised numbers in [0,1] (header optional)")
+      ->required();
+  sub->add_flag("--normalised", o->normalised, "Rows are normalised coordinates in [0,1]");
+  add_lanes_option(sub, o->lanes);
+  sub->add_option("--threads", o->threads, "Evaluation threads (default: tuning.threads; 0 = every core)");
+  sub->add_option("--out", o->out, "Output directory for evaluations.csv (default: CSV on stdout)");
+  add_plant_option(sub, o->x.plant);
+  add_set_option(sub, o->x.sets);
+  r.add(sub, [o] { return run_evaluate(*o); });
+}
+
+}  // namespace armtune::cli
