@@ -31,6 +31,7 @@ void register_verify_bounds(Registry& r);
 void register_sweep_boundary(Registry& r);
 void register_study(Registry& r);
 void register_sweep_weights(Registry& r);
+void register_benchmark(Registry& r);
 
 // Options every experiment command shares.
 struct ExperimentArgs {
@@ -38,6 +39,7 @@ struct ExperimentArgs {
   std::string controller;
   std::string plant;
   std::string params;
+  std::string law;  // --law: the tuned law (tuning.law, and the controller unless --controller)
   std::vector<std::string> sets;
 };
 // Adds --config (required), --plant, --set and, when `with_controller`, --controller and
@@ -49,6 +51,10 @@ void add_plant_option(CLI::App* sub, std::string& plant);
 
 // Adds `--lanes N` (-1 when absent: keep tuning.lanes; validated by override_lanes).
 void add_lanes_option(CLI::App* sub, long& lanes);
+
+// Adds `--law <name>` (the law whose [[tuning.space.<law>]] is tuned), stored in `law`; the
+// name is checked when the config is loaded (one line, exit 2).
+void add_law_option(CLI::App* sub, std::string& law);
 
 // Adds the common `--set key=value` option (repeatable) to a sub-command.
 void add_set_option(CLI::App* sub, std::vector<std::string>& sets);

@@ -2,6 +2,7 @@
 
 #include "armtune/config/config.hpp"
 #include "armtune/plants/plant.hpp"
+#include "armtune/toolkit/laws.hpp"
 #include "armtune/version.hpp"
 #include "commands.hpp"
 
@@ -22,6 +23,11 @@ void add_lanes_option(CLI::App* sub, long& lanes) {
   sub->add_option("--lanes", lanes,
                   "SIMD lanes per thread: 1 = scalar path, 0 = one vector of the widest target this CPU runs "
                   "(default: tuning.lanes; docs/lanes.md)");
+}
+
+void add_law_option(CLI::App* sub, std::string& law) {
+  sub->add_option("--law", law,
+                  "Law to tune: " + join(law_names(), " | ") + " (default: tuning.law; its [[tuning.space.<law>]])");
 }
 
 void add_experiment_options(CLI::App* sub, ExperimentArgs& a, bool with_controller) {
@@ -52,6 +58,7 @@ int main(int argc, char** argv) {
   register_sweep_boundary(reg);
   register_study(reg);
   register_sweep_weights(reg);
+  register_benchmark(reg);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

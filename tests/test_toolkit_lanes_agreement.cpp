@@ -105,7 +105,8 @@ TEST(LanesAgreement, StribeckFriction) {
 // to the scalar path's own spread, every other θ to 1e-9.
 TEST(LanesAgreement, RandomThetaInThePaperTuningBounds) {
   const Experiment x = load_short("paper.toml", 0.4, kImpacts);
-  const ParameterSpace space = read_parameter_space(x.doc->root().child("tuning"), Law::rbf_iitsmc, x.nominal.dof());
+  const ParameterSpace space =
+      read_parameter_spaces(x.doc->root().child("tuning"), x.nominal.dof()).at(Law::rbf_iitsmc);
   std::mt19937 gen(2024);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<ControllerSpec> specs;

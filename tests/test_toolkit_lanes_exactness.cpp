@@ -34,7 +34,8 @@ const Experiment& experiment() {
 // k random θ of the paper's tuning space.
 std::vector<ControllerSpec> random_specs(int k, unsigned seed) {
   const Experiment& x = experiment();
-  const ParameterSpace space = read_parameter_space(x.doc->root().child("tuning"), Law::rbf_iitsmc, x.nominal.dof());
+  const ParameterSpace space =
+      read_parameter_spaces(x.doc->root().child("tuning"), x.nominal.dof()).at(Law::rbf_iitsmc);
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<ControllerSpec> out;

@@ -2,6 +2,7 @@
 // and the parameter space (method.md §6.5, §7). Every value validated on load.
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "armtune/optimisers/optimizer.hpp"
@@ -16,7 +17,8 @@ struct TuningConfig {
   OptimizerSettings settings;
   std::size_t threads = 0;  // 0 = every core
   int lanes = 0;  // SIMD lanes per thread (docs/lanes.md): 1 = scalar path, 0 = one vector of the widest target
-  ParameterSpace space;
+  ParameterSpace space;     // the space of `law` (one of `spaces`)
+  std::map<Law, ParameterSpace> spaces;  // every [[tuning.space.<law>]] of the config
 };
 
 // Applies the command-line choices over a loaded config (empty/0 = keep); validates again.
