@@ -8,6 +8,7 @@
 
 #include "armtune/config/document.hpp"
 #include "armtune/config/format.hpp"
+#include "armtune/toolkit/lanes/lane_batch.hpp"
 #include "load.hpp"
 
 namespace armtune::cli {
@@ -88,7 +89,7 @@ nlohmann::json scenarios_settings(const std::vector<BenchmarkScenario>& scenario
 
 std::vector<BenchmarkRow> resimulate_run(const std::vector<BenchmarkScenario>& scenarios, const ParameterSpace& space,
                                          const ControllerSpec& tuned, std::size_t run, std::uint64_t seed,
-                                         const std::string& progress_label) {
+                                         const std::string& progress_label, int lanes) {
   std::vector<BenchmarkRow> rows;
   const std::string law = law_to_string(space.law());
   for (const BenchmarkScenario& s : scenarios) {
@@ -99,7 +100,13 @@ std::vector<BenchmarkRow> resimulate_run(const std::vector<BenchmarkScenario>& s
     RunOptions ro;
     ro.record = true;  // the metrics
     ro.decimation = s.x.decimation;
-    const RunResult r = loop.run(spec, ro);
+    RunResult r = loop.run(spec, ro);
+    if (lanes != 1 && lanes::lanes_unsupported(s.x.plant, spec).empty()) {
+      lanes::LaneOptions lo;
+      lo.lanes = lanes;
+      lanes::LaneBatch batch(s.x.nominal, s.x.true_model, s.x.scenario, s.x.plant, s.x.metrics, s.x.cost, spec, lo);
+      r.J = lanes::run_all(batch, {spec}).front().J;
+    }
     BenchmarkRow row;
     row.law = law;
     row.run = run;

@@ -36,9 +36,10 @@ nlohmann::json scenarios_settings(const std::vector<BenchmarkScenario>& scenario
 // Re-simulates one run on every scenario: the spec is each scenario's [controllers.<law>] with the
 // entries of `space` taken from `tuned` (the run's best_params.toml as loaded). A run that
 // diverges is a row with its status and penalty J. One row per scenario, in order.
+// lanes: as tuning.lanes; J then comes from the lane kernel (the bits the tuner saw, docs/lanes.md).
 std::vector<BenchmarkRow> resimulate_run(const std::vector<BenchmarkScenario>& scenarios, const ParameterSpace& space,
                                          const ControllerSpec& tuned, std::size_t run, std::uint64_t seed,
-                                         const std::string& progress_label);
+                                         const std::string& progress_label, int lanes = 1);
 
 // validation.csv of a run directory: benchmark_csv_header() and the run's rows; and read back
 // (the same rows; the numbers round-trip their text).

@@ -31,6 +31,7 @@ struct BenchmarkOptions {
   std::size_t budget = 0;
   long seed_base = -1;
   long threads = 0;
+  long lanes = -1;
   std::string out = "out/benchmark";
   bool plots = false;
 };
@@ -70,6 +71,7 @@ BenchmarkPlan make_plan(const BenchmarkOptions& o) {
   p.b = benchmark_config(o, p.base);
   TuningConfig base_tuning = *p.base.tuning;
   override_tuning(base_tuning, p.b.optimizer, o.budget, o.threads);
+  override_lanes(base_tuning, o.lanes);
   for (const std::string& law : p.b.laws) {
     ExperimentArgs a = o.x;
     a.law = law;
@@ -107,6 +109,7 @@ std::vector<TuneJob> benchmark_jobs(const BenchmarkOptions& o, const BenchmarkPl
       j.ensemble = &l.ensemble;  // robust tuning when the config has [tuning.ensemble]
       j.tuning = *l.tuning;
       override_tuning(j.tuning, p.b.optimizer, o.budget, o.threads);
+      override_lanes(j.tuning, o.lanes);
       j.seed = study_run_seed(p.b.seed_base, r);
       j.command = "benchmark";
       j.extra = {
@@ -118,8 +121,8 @@ std::vector<TuneJob> benchmark_jobs(const BenchmarkOptions& o, const BenchmarkPl
         // re-simulate the same bits (the file round-trips every double).
         with_params.params = job.dir + "/best_params.toml";
         const Loaded tuned = load_config(with_params);
-        const std::vector<BenchmarkRow> rows =
-            resimulate_run(*scenarios, job.tuning.space, tuned.x.selected(), r, job.seed, "benchmark " + job.label);
+        const std::vector<BenchmarkRow> rows = resimulate_run(*scenarios, job.tuning.space, tuned.x.selected(), r,
+                                                              job.seed, "benchmark " + job.label, job.tuning.lanes);
         write_file_atomic(job.dir + "/validation.csv", validation_csv(rows));
       };
       jobs.push_back(std::move(j));
@@ -228,6 +231,7 @@ void register_benchmark(Registry& r) {
   sub->add_option("--seed-base", o->seed_base, "Seed base S (default: benchmark.seed_base, else the config's seed)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", o->threads, "Evaluation threads per run (default: tuning.threads; 0 = every core)");
+  add_lanes_option(sub, o->lanes);
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot_<scenario>.png: J per run and law, one figure per scenario");

@@ -1,0 +1,218 @@
+// LaneBatch (lane_batch.hpp): loading, running and collecting lanes; the storage is in
+// loop_data.cpp, the per-tick work in the per-target kernels (loop_impl.hpp).
+#include "armtune/toolkit/lanes/lane_batch.hpp"
+
+#include <climits>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "armtune/toolkit/lanes/lane_laws.hpp"
+#include "loop_data.hpp"
+#include "loop_tables.hpp"
+
+namespace armtune::lanes {
+
+namespace {
+
+// ClosedLoop's wording of a state bound.
+std::string joint_reason(const char* what, int i, double value, double limit) {
+  std::ostringstream os;
+  os.precision(4);
+  os << what << " of joint " << (i + 1) << " reached " << value << " (bound " << limit << ")";
+  return os.str();
+}
+
+std::string ceiling_reason(double ceiling) { return "cost passed the feasibility ceiling " + std::to_string(ceiling); }
+
+}  // namespace
+
+struct LaneBatch::Impl {
+  template <class... Args>
+  explicit Impl(Args&&... args) : data(std::forward<Args>(args)...) {}
+  LoopData data;
+  const LoopKernels* kernels = nullptr;
+  int width = 0;
+  std::vector<std::unique_ptr<Group>> groups;
+  std::vector<StopRecord> ended;  // the record of each lane whose result waits for take()
+  std::vector<char> has_result;
+  std::vector<int> finished;
+
+  Group& group_of(int lane) { return *groups[static_cast<std::size_t>(lane / width)]; }
+  void capture(int lane);
+  RunResult result_of(const StopRecord& s) const;
+};
+
+LaneBatch::LaneBatch(const ArmModel& nominal, const ArmModel& true_model, const Scenario& scenario,
+                     const PlantSettings& plant, const MetricsSettings& metrics, const CostSettings& cost,
+                     const ControllerSpec& prototype, const LaneOptions& options)
+    : target_(options.target.empty() ? best_simd_target() : parse_simd_target(options.target)) {
+  if (options.lanes < 0) throw std::invalid_argument("lanes: must be >= 0 (0 = one vector)");
+  impl_ =
+      std::make_unique<Impl>(nominal, true_model, scenario, plant, metrics, cost, prototype, options.bound_check_ticks);
+  Impl& I = *impl_;
+  I.kernels = &for_target(target_, kLoopSse2, kLoopAvx2, kLoopAvx512);
+  I.width = I.kernels->width;
+  const LoopView& L = I.data.view;
+  const int requested = options.lanes == 0 ? I.width : options.lanes;
+  const int count = (requested + I.width - 1) / I.width;
+  for (int g = 0; g < count; ++g) I.groups.push_back(std::make_unique<Group>(L, I.width));
+  const int W = count * I.width;
+  I.ended.resize(static_cast<std::size_t>(W));
+  I.has_result.assign(static_cast<std::size_t>(W), 0);
+  I.finished.reserve(static_cast<std::size_t>(W));
+  // Idle lanes run the prototype, so that they compute finite values until refilled.
+  for (int l = 0; l < W; ++l) {
+    Group& g = I.group_of(l);
+    write_lane_parameters(prototype, L.law, L.period, g.view.params, I.width, l % I.width);
+    g.view.bound[l % I.width] = std::numeric_limits<double>::infinity();
+    I.kernels->setup(L, g.view, l % I.width);
+  }
+}
+
+LaneBatch::~LaneBatch() = default;
+
+int LaneBatch::lanes() const { return static_cast<int>(impl_->groups.size()) * impl_->width; }
+
+long LaneBatch::ticks() const { return impl_->data.view.ticks; }
+
+bool LaneBatch::busy(int lane) const {
+  if (lane < 0 || lane >= lanes()) throw std::out_of_range("LaneBatch: lane out of range");
+  const Group& g = *impl_->groups[static_cast<std::size_t>(lane / impl_->width)];
+  return g.loaded[static_cast<std::size_t>(lane % impl_->width)] || impl_->has_result[static_cast<std::size_t>(lane)];
+}
+
+int LaneBatch::busy_lanes() const {
+  int count = 0;
+  for (int l = 0; l < lanes(); ++l) count += busy(l) ? 1 : 0;
+  return count;
+}
+
+void LaneBatch::load(int lane, const ControllerSpec& spec, double bound) {
+  if (busy(lane)) throw std::invalid_argument("LaneBatch::load: lane " + std::to_string(lane) + " is busy");
+  Impl& I = *impl_;
+  Group& g = I.group_of(lane);
+  const int l = lane % I.width;
+  write_lane_parameters(spec, I.data.view.law, I.data.view.period, g.view.params, I.width, l);
+  g.view.bound[l] = bound;
+  I.kernels->setup(I.data.view, g.view, l);
+  g.loaded[static_cast<std::size_t>(l)] = 1;
+}
+
+void LaneBatch::Impl::capture(int lane) {
+  Group& g = group_of(lane);
+  const int l = lane % width;
+  ended[static_cast<std::size_t>(lane)] = g.stop[static_cast<std::size_t>(l)];
+  has_result[static_cast<std::size_t>(lane)] = 1;
+  g.loaded[static_cast<std::size_t>(l)] = 0;
+  kernels->restart(data.view, g.view, l);
+}
+
+const std::vector<int>& LaneBatch::advance() {
+  Impl& I = *impl_;
+  I.finished.clear();
+  for (std::size_t gi = 0; gi < I.groups.size(); ++gi) {
+    Group& g = *I.groups[gi];
+    long running = 0;
+    for (int l = 0; l < I.width; ++l) running += g.loaded[static_cast<std::size_t>(l)];
+    if (running == 0) continue;
+    const long before = g.group_tick;
+    I.kernels->run(I.data.view, g.view, LONG_MAX);
+    const long ran = g.group_tick - before;
+    lane_ticks_ += ran * I.width;
+    busy_lane_ticks_ += ran * running;
+    for (int l = 0; l < I.width; ++l)
+      if (g.loaded[static_cast<std::size_t>(l)] && g.stop[static_cast<std::size_t>(l)].kind != kRunning) {
+        const int lane = static_cast<int>(gi) * I.width + l;
+        I.capture(lane);
+        I.finished.push_back(lane);
+      }
+  }
+  return I.finished;
+}
+
+RunResult LaneBatch::Impl::result_of(const StopRecord& s) const {
+  const LoopView& loop = data.view;
+  RunResult r;
+  r.ticks = s.ticks;
+  r.t_stop = static_cast<double>(s.ticks) * loop.period;
+  r.cost.J = s.J;
+  r.cost.J_ss = s.J_ss;
+  r.cost.J_tv = s.J_tv;
+  r.cost.J_os = s.J_os;
+  r.cost.J_ts = s.J_ts;
+  switch (s.kind) {
+    case kNonFiniteTorque:
+      r.status = RunStatus::diverged;
+      r.reason = "the controller produced a non-finite torque";
+      break;
+    case kCeiling:
+      r.status = RunStatus::diverged;
+      r.reason = ceiling_reason(loop.ceiling);
+      break;
+    case kBound:
+      r.status = RunStatus::truncated;
+      r.reason = "cost lower bound passed the given bound";
+      break;
+    case kNonFiniteState:
+      r.status = RunStatus::diverged;
+      r.reason = "the plant state became non-finite";
+      break;
+    case kStateBound:
+      r.status = RunStatus::diverged;
+      r.reason = joint_reason(s.error_bound ? "|e|" : "|dq|", s.joint, s.value, s.limit);
+      break;
+    default:
+      r.J = r.cost.J;
+      if (!(r.J <= loop.ceiling)) {
+        r.status = RunStatus::diverged;
+        r.reason = ceiling_reason(loop.ceiling);
+      }
+  }
+  const double T = static_cast<double>(loop.ticks) * loop.period;
+  if (r.diverged()) r.J = data.penalty * (2.0 - r.t_stop / T);
+  if (r.truncated()) r.J = r.cost.J;
+  return r;
+}
+
+RunResult LaneBatch::take(int lane) {
+  if (lane < 0 || lane >= lanes() || !impl_->has_result[static_cast<std::size_t>(lane)])
+    throw std::logic_error("LaneBatch::take: lane " + std::to_string(lane) + " has no result");
+  impl_->has_result[static_cast<std::size_t>(lane)] = 0;
+  return impl_->result_of(impl_->ended[static_cast<std::size_t>(lane)]);
+}
+
+std::string lanes_unsupported(const PlantSettings& plant, const ControllerSpec& spec) {
+  if (plant.kind != PlantKind::analytic)
+    return std::string("plant.kind = \"") + plant_kind_to_string(plant.kind) +
+           "\" (the lane kernel simulates the analytic plant)";
+  if (const auto* p = std::get_if<RbfIitsmcParams>(&spec.params))
+    if (p->fractional_settings().method == "grunwald_letnikov")
+      return "fractional.method = \"grunwald_letnikov\" (the lane kernel runs the Oustaloup filters)";
+  return "";
+}
+
+std::vector<RunResult> run_all(LaneBatch& batch, const std::vector<ControllerSpec>& specs,
+                               const std::vector<double>& bounds, bool refill) {
+  if (!bounds.empty() && bounds.size() != specs.size())
+    throw std::invalid_argument("run_all: need one bound per spec (or none)");
+  std::vector<RunResult> results(specs.size());
+  std::vector<std::size_t> owner(static_cast<std::size_t>(batch.lanes()));
+  std::size_t next = 0;
+  const auto start = [&](int lane) {
+    batch.load(lane, specs[next], bounds.empty() ? std::numeric_limits<double>::infinity() : bounds[next]);
+    owner[static_cast<std::size_t>(lane)] = next++;
+  };
+  while (next < specs.size() || batch.busy_lanes() > 0) {
+    if (batch.busy_lanes() == 0)
+      for (int l = 0; l < batch.lanes() && next < specs.size(); ++l) start(l);
+    for (int lane : batch.advance()) {
+      results[owner[static_cast<std::size_t>(lane)]] = batch.take(lane);
+      if (refill && next < specs.size()) start(lane);
+    }
+  }
+  return results;
+}
+
+}  // namespace armtune::lanes
