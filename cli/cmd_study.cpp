@@ -2,6 +2,7 @@
 // ASPSO (paper Table 4, Fig. 14–15; method.md §8.5; issue 5).
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/analysis/study_summary.hpp"
@@ -24,9 +25,12 @@ struct StudyOptions {
   long threads = 0;
   std::string out = "out/study";
   bool plots = false;
+  Distribution dist;
 };
 
 int run_study(const StudyOptions& o) {
+  Distribution dist = o.dist;
+  validate(dist);
   Loaded l = load_config(o.x);
   if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune study needs a [tuning] table)");
   if (!l.study)
@@ -43,7 +47,6 @@ int run_study(const StudyOptions& o) {
 
   const nlohmann::json settings = run_settings(l.x, base, {{"seed_base", sc.seed_base}});
   const std::string fp = settings_fingerprint(settings);
-  claim_output_dir(o.out, "study", settings);
 
   std::vector<TuneJob> jobs;
   for (const std::string& name : sc.optimizers) {
@@ -60,10 +63,13 @@ int run_study(const StudyOptions& o) {
       jobs.push_back(std::move(j));
     }
   }
-  std::fprintf(stderr, "study: %zu optimisers x %zu runs, budget %zu evaluations each, %s plant, output %s\n",
-               sc.optimizers.size(), sc.runs, base.stop.max_evaluations, plant_kind_to_string(l.x.plant.kind),
-               o.out.c_str());
-  run_jobs(jobs, "study");
+  char header[512];
+  std::snprintf(
+      header, sizeof header, "study: %zu optimisers x %zu runs, budget %zu evaluations each, %s plant, output %s",
+      sc.optimizers.size(), sc.runs, base.stop.max_evaluations, plant_kind_to_string(l.x.plant.kind), o.out.c_str());
+  if (const std::optional<int> code =
+          run_job_list(TuneJobList(jobs, "study"), {o.out, "study", settings, header}, dist))
+    return *code;
 
   // Everything below is read back from the run directories, so a resumed study writes the same
   // bytes as an uninterrupted one.
@@ -140,6 +146,7 @@ void register_study(Registry& r) {
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write boxplot.png (Fig. 15) and convergence.png (Fig. 14)");
   add_set_option(sub, o->x.sets);
+  add_distribution_options(sub, o->dist);
   r.add(sub, [o] { return run_study(*o); });
 }
 

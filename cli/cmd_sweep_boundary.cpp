@@ -11,23 +11,29 @@
 // scripts. Exit code: 0 every run ok; 1 a run diverged or was cut short (its point is left out of
 // the fits, the files are still written); 2 bad input (nothing written). A fit that fails is
 // reported in the tables and fit.json (ok = false, with the reason), not an error.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "armtune/analysis/boundary_sweep.hpp"
 #include "armtune/config/format.hpp"
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
+#include "study_common.hpp"
+#include "sweep_boundary_jobs.hpp"
 #include "sweep_plots.hpp"
 
 namespace armtune::cli {
@@ -45,6 +51,7 @@ struct SweepOptions {
               *loss_opt = nullptr, *loss_scale_opt = nullptr;
   std::string out;
   bool plots = false;
+  Distribution dist;
 };
 
 std::string e3(double v) { return format_e(v, 3); }
@@ -153,7 +160,38 @@ std::string sweep_csv(const BoundarySweep& sw) {
 
 // ---- the command --------------------------------------------------------------------------------
 
+// The sweep's points into `sw`: simulated here, in parallel, by a plain run into a folder without
+// points/ (as before issue 15, no per-point files); else as a job list (--mpi, --shard, or a
+// folder that already has points/ from such a run), read back from points/<k>/point.json.
+// Returns the exit code when this process does not write the summary (job_list.hpp).
+std::optional<int> compute_sweep(const SweepOptions& o, const Experiment& x, const BoundarySweepSettings& sweep,
+                                 const Distribution& dist, BoundarySweep& sw, double& wall) {
+  const std::string what = "sweep-boundary " + sweep.param + ": " + std::to_string(sweep.points) + " runs of " +
+                           g4(x.scenario.horizon) + " s, " + law_to_string(x.controller) + " on the " +
+                           std::string(plant_kind_to_string(x.plant.kind)) + " plant";
+  if (!dist.distributed() && !std::filesystem::exists(o.out + "/points")) {
+    Progress progress(what);
+    sw = run_boundary_sweep(x, sweep, [&](std::size_t done, std::size_t total) {
+      progress.update(static_cast<double>(done) / static_cast<double>(total));
+    });
+    wall = progress.elapsed();
+    progress.done(std::to_string(sw.threads_used) + " threads");
+    return std::nullopt;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const nlohmann::json settings = sweep_point_settings(x, sweep, o.x.params);
+  const SweepPointJobs jobs(x, plan_boundary_sweep(x, sweep), o.out, settings_fingerprint(settings));
+  if (const std::optional<int> code = run_job_list(jobs, {o.out, "sweep-boundary", settings, what}, dist)) return code;
+  // The thread count a one-process sweep reports, so that record.json does not depend on the mode.
+  sw = jobs.read_back(static_cast<int>(
+      resolve_threads(static_cast<std::size_t>(sweep.threads), static_cast<std::size_t>(sweep.points))));
+  wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return std::nullopt;
+}
+
 int run_sweep_boundary(SweepOptions o) {
+  Distribution dist = o.dist;
+  validate(dist);
   const Loaded l = load_config(o.x);
   const Experiment& x = l.x;
   if (!l.sweep_boundary)
@@ -172,14 +210,9 @@ int run_sweep_boundary(SweepOptions o) {
   validate(fit);
   if (o.out.empty()) o.out = "out/sweep-" + sweep.param;
 
-  Progress progress("sweep-boundary " + sweep.param + ": " + std::to_string(sweep.points) + " runs of " +
-                    g4(x.scenario.horizon) + " s, " + law_to_string(x.controller) + " on the " +
-                    std::string(plant_kind_to_string(x.plant.kind)) + " plant");
-  const BoundarySweep sw = run_boundary_sweep(x, sweep, [&](std::size_t done, std::size_t total) {
-    progress.update(static_cast<double>(done) / static_cast<double>(total));
-  });
-  const double wall = progress.elapsed();
-  progress.done(std::to_string(sw.threads_used) + " threads");
+  BoundarySweep sw;
+  double wall = 0.0;
+  if (const std::optional<int> code = compute_sweep(o, x, sweep, dist, sw, wall)) return *code;
   const std::vector<SweepCurveFit> fits = fit_boundary_sweep(sw, fit);
 
   nlohmann::json fj;
@@ -260,6 +293,7 @@ void register_sweep_boundary(Registry& r) {
                                       "(default: sweep_boundary.fit.relative_loss_scale)");
   sub->add_option("--out", o->out, "Output directory (default out/sweep-<param>)");
   sub->add_flag("--plots", o->plots, "Write sweep_<param>.png (joint 1) and sweep_<param>_joints.png (gnuplot)");
+  add_distribution_options(sub, o->dist);
   r.add(sub, [o] { return run_sweep_boundary(*o); });
 }
 

@@ -2,6 +2,7 @@
 // §8 "Cost-weight sensitivity"; issue 5).
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/analysis/study_summary.hpp"
@@ -26,6 +27,7 @@ struct SweepWeightsOptions {
   long threads = 0;
   std::string out = "out/sweep-weights";
   bool plots = false;
+  Distribution dist;
 };
 
 // Position of a canonical weight name in WeightVector.
@@ -41,6 +43,8 @@ WeightVector weights_of(const Experiment& x) {
 }
 
 int run_sweep_weights(const SweepWeightsOptions& o) {
+  Distribution dist = o.dist;
+  validate(dist);
   Loaded l = load_config(o.x);
   if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune sweep-weights needs a [tuning] table)");
   if (!l.sweep_weights)
@@ -65,7 +69,6 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   const nlohmann::json settings =
       run_settings(l.x, base_t, {{"seed_base", sw.seed_base}, {"optimizer", sw.optimizer}, {"perturb", sw.perturb}});
   const std::string fp = settings_fingerprint(settings);
-  claim_output_dir(o.out, "sweep-weights", settings);
 
   // The cases: the baseline, then each weight raised and lowered. Each is the config loaded again
   // with that weight set, so its record's config holds the weights it was tuned with.
@@ -84,7 +87,8 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   std::vector<TuneJob> jobs;
   for (const WeightCase& c : cases) {
     ExperimentArgs a = o.x;
-    if (!c.weight.empty()) a.sets.push_back("cost." + c.weight + "=" + format_toml_float(c.weights[weight_index(c.weight)]));
+    if (!c.weight.empty())
+      a.sets.push_back("cost." + c.weight + "=" + format_toml_float(c.weights[weight_index(c.weight)]));
     loads.push_back(std::make_unique<Loaded>(load_config(a)));
     const Loaded& lc = *loads.back();
     for (std::size_t r = 1; r <= sw.runs; ++r) {
@@ -106,9 +110,13 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
       jobs.push_back(std::move(j));
     }
   }
-  std::fprintf(stderr, "sweep-weights: %zu cases x %zu runs with %s, budget %zu evaluations each, output %s\n",
-               cases.size(), sw.runs, sw.optimizer.c_str(), base_t.stop.max_evaluations, o.out.c_str());
-  run_jobs(jobs, "sweep-weights");
+  char header[512];
+  std::snprintf(header, sizeof header,
+                "sweep-weights: %zu cases x %zu runs with %s, budget %zu evaluations each, output %s", cases.size(),
+                sw.runs, sw.optimizer.c_str(), base_t.stop.max_evaluations, o.out.c_str());
+  if (const std::optional<int> code =
+          run_job_list(TuneJobList(jobs, "sweep-weights"), {o.out, "sweep-weights", settings, header}, dist))
+    return *code;
 
   std::size_t k = 0;
   for (WeightCase& c : cases) {
@@ -165,6 +173,7 @@ void register_sweep_weights(Registry& r) {
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write tradeoff.png (MAE against chattering per case)");
   add_set_option(sub, o->x.sets);
+  add_distribution_options(sub, o->dist);
   r.add(sub, [o] { return run_sweep_weights(*o); });
 }
 

@@ -1,6 +1,5 @@
 #include "study_common.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,7 +9,6 @@
 
 #include "armtune/toolkit/run_record.hpp"
 #include "field_json.hpp"
-#include "tune_outputs.hpp"
 
 namespace armtune::cli {
 
@@ -122,42 +120,34 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
 
 bool run_finished(const std::string& dir) { return fs::exists(dir + "/record.json"); }
 
-void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what) {
-  std::vector<const TuneJob*> pending;
-  std::size_t finished = 0;
-  for (const TuneJob& j : jobs) {
-    if (!run_finished(j.dir)) {
-      pending.push_back(&j);
-      continue;
-    }
-    const nlohmann::json rec = read_json(j.dir + "/record.json");
-    const std::string fp = rec.contains("study") ? rec["study"].value("fingerprint", std::string()) : "";
-    if (fp != j.extra.value("fingerprint", std::string()))
-      throw ConfigError(j.dir + "/record.json: a run of another " + what + " (fingerprint " + fp +
-                        "); remove it or use another --out");
-    ++finished;
-  }
-  if (finished > 0)
-    std::fprintf(stderr, "%s: skipping %zu finished runs (of %zu); %zu to do\n", what.c_str(), finished, jobs.size(),
-                 pending.size());
-  const auto start = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < pending.size(); ++k) {
-    const TuneJob& j = *pending[k];
-    std::fprintf(stderr, "%s: %s, seed %llu (%zu of %zu to do)\n", what.c_str(), j.label.c_str(),
-                 static_cast<unsigned long long>(j.seed), k + 1, pending.size());
-    const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, what + " " + j.label);
-    write_file_atomic(j.dir + "/convergence.csv", convergence_csv(r.opt.log));
-    write_file_atomic(j.dir + "/best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
-    nlohmann::json rec = tune_record(*j.x, j.tuning, r, j.seed);
-    rec["command"] = j.command;
-    rec["study"] = j.extra;
-    write_file_atomic(j.dir + "/record.json", rec.dump(2) + "\n");  // last: marks the run finished
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double left = el / static_cast<double>(k + 1) * static_cast<double>(pending.size() - k - 1);
-    std::fprintf(stderr, "%s: %s: best J %.6g in %.1f s; %zu/%zu runs done, %.0f s elapsed, ~%.0f s left\n",
-                 what.c_str(), j.label.c_str(), r.opt.best_value, r.opt.wall_seconds, finished + k + 1, jobs.size(), el,
-                 left);
-  }
+std::string TuneJobList::start_note(std::size_t k) const { return ", seed " + std::to_string(jobs_[k].seed); }
+
+bool TuneJobList::finished(std::size_t k) const {
+  const TuneJob& j = jobs_[k];
+  if (!run_finished(j.dir)) return false;
+  const nlohmann::json rec = read_json(j.dir + "/record.json");
+  const std::string fp = rec.contains("study") ? rec["study"].value("fingerprint", std::string()) : "";
+  if (fp != j.extra.value("fingerprint", std::string()))
+    throw ConfigError(j.dir + "/record.json: a run of another " + what_ + " (fingerprint " + fp +
+                      "); remove it or use another --out");
+  return true;
+}
+
+JobResult TuneJobList::run(std::size_t k) const {
+  const TuneJob& j = jobs_[k];
+  const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, what_ + " " + j.label);
+  JobResult out;
+  out.files.push_back({"convergence.csv", convergence_csv(r.opt.log)});
+  out.files.push_back({"best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed)});
+  nlohmann::json rec = tune_record(*j.x, j.tuning, r, j.seed);
+  rec["command"] = j.command;
+  rec["study"] = j.extra;
+  if (j.more) j.more(r, out.files, rec);
+  out.files.push_back({"record.json", rec.dump(2) + "\n"});  // last: marks the run finished
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "best J %.6g in %.1f s", r.opt.best_value, r.opt.wall_seconds);
+  out.summary = buf;
+  return out;
 }
 
 FinishedRun read_run(const std::string& dir) {

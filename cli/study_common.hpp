@@ -1,20 +1,22 @@
 // What `armtune study` and `armtune sweep-weights` share: the settings fingerprint that keeps
 // one output directory to one study, resumable run directories (a run counts as finished once
-// its record.json exists — written atomically and last), the sequential run loop with an ETA
-// over all runs, and reading finished runs back.
+// its record.json exists — written atomically and last), tuning runs as a job list (run in one
+// process, as shards or over MPI by job_list.hpp), and reading finished runs back.
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "armtune/analysis/study_summary.hpp"
 #include "armtune/config/config.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
+#include "job_list.hpp"
+#include "tune_outputs.hpp"
 
 namespace armtune::cli {
 
@@ -37,24 +39,38 @@ void claim_output_dir(const std::string& dir, const std::string& command, const 
 
 // One tuning run of a study: where it goes and what it runs.
 struct TuneJob {
-  std::string label;         // progress label, e.g. "aspso run 3/5"
-  std::string dir;           // run directory (record.json, convergence.csv, best_params.toml)
+  std::string label;  // progress label, e.g. "aspso run 3/5"
+  std::string dir;    // run directory (record.json, convergence.csv, best_params.toml)
   const Experiment* x = nullptr;
-  TuningConfig tuning;       // optimiser and budget already chosen
+  TuningConfig tuning;  // optimiser and budget already chosen
   std::uint64_t seed = 0;
-  std::string command;       // "study" | "sweep-weights", stored in the record
-  nlohmann::json extra;      // stored under record["study"] (must hold "fingerprint")
+  std::string command;   // "study" | "sweep-weights", stored in the record
+  nlohmann::json extra;  // stored under record["study"] (must hold "fingerprint")
+  // Optional (e.g. the benchmark's validation runs): called after the tuning run, before the
+  // files are committed; may add files (committed before record.json) and fields to the record.
+  std::function<void(const TuneResult&, std::vector<JobFile>& files, nlohmann::json& record)> more;
 };
 
 // True when dir/record.json exists.
 bool run_finished(const std::string& dir);
 
-// Runs the unfinished jobs in order (a finished one is skipped; "skipping N finished runs" on
-// stderr), writing each run's convergence.csv and best_params.toml, then record.json, as soon as
-// it ends. Progress on stderr: the running job, its best J, runs done and an ETA over all the
-// runs still to do. Throws ConfigError (exit 2) if a finished run's record carries another
-// fingerprint than its job.
-void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what);
+// A list of tuning runs as a job list (job_list.hpp): job k is jobs[k]; it writes
+// convergence.csv, best_params.toml, then record.json (the commit marker); finished(k) also
+// checks that the record carries the job's fingerprint. `what` prefixes messages ("study").
+class TuneJobList : public JobList {
+ public:
+  TuneJobList(const std::vector<TuneJob>& jobs, std::string what) : jobs_(jobs), what_(std::move(what)) {}
+  std::size_t size() const override { return jobs_.size(); }
+  std::string dir(std::size_t k) const override { return jobs_[k].dir; }
+  std::string label(std::size_t k) const override { return jobs_[k].label; }
+  std::string start_note(std::size_t k) const override;
+  bool finished(std::size_t k) const override;
+  JobResult run(std::size_t k) const override;
+
+ private:
+  const std::vector<TuneJob>& jobs_;
+  std::string what_;
+};
 
 // A finished run read back from dir/record.json (and convergence.csv for the curves).
 struct FinishedRun {

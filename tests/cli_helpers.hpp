@@ -4,6 +4,7 @@
 #ifndef ARMTUNE_TESTS_CLI_HELPERS_HPP
 #define ARMTUNE_TESTS_CLI_HELPERS_HPP
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,13 +12,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 namespace armtune::test {
 
@@ -111,18 +110,24 @@ struct CliOutput {
   std::string out, err;
 };
 
-// Runs `armtune <args>` with scratch_dir() as working directory and stdin from /dev/null,
-// capturing stdout and stderr through the files <scratch>/<tag>.stdout and <tag>.stderr.
-inline CliOutput run_cli(const std::string& args, const std::string& tag) {
+// Runs the shell command line `command_line` with scratch_dir() as working directory and stdin
+// from /dev/null, capturing stdout and stderr through the files <scratch>/<tag>.stdout and
+// <tag>.stderr.
+inline CliOutput run_shell(const std::string& command_line, const std::string& tag) {
   const std::filesystem::path out = scratch_dir() / (tag + ".stdout"), err = scratch_dir() / (tag + ".stderr");
-  const std::string cmd = "cd '" + scratch_dir().string() + "' && '" + std::string(ARMTUNE_CLI) + "' " + args +
-                          " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const std::string cmd = "cd '" + scratch_dir().string() + "' && (" + command_line + ") >'" + out.string() + "' 2>'" +
+                          err.string() + "' </dev/null";
   const int status = std::system(cmd.c_str());
   CliOutput o;
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   o.out = read_text(out);
   o.err = read_text(err);
   return o;
+}
+
+// Runs `armtune <args>` as run_shell does.
+inline CliOutput run_cli(const std::string& args, const std::string& tag) {
+  return run_shell("'" + std::string(ARMTUNE_CLI) + "' " + args, tag);
 }
 
 // Runs `armtune <args>` in the current directory through popen, stderr discarded; `err` stays

@@ -80,8 +80,7 @@ std::vector<double> sweep_multipliers(double span, int points) {
   return m;
 }
 
-BoundarySweep run_boundary_sweep(const Experiment& x, const BoundarySweepSettings& s,
-                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+BoundarySweepPlan plan_boundary_sweep(const Experiment& x, const BoundarySweepSettings& s) {
   validate(s);
   const ControllerSpec& base = x.selected();
   const int n = x.nominal.dof();
@@ -91,48 +90,58 @@ BoundarySweep run_boundary_sweep(const Experiment& x, const BoundarySweepSetting
     throw std::invalid_argument(std::string("sweep: delta of ") + law_to_string(base.law()) +
                                 " is unexpectedly per joint");
 
-  BoundarySweep out;
+  BoundarySweepPlan plan;
+  BoundarySweep& out = plan.sweep;
   out.param = s.param;
   out.law = base.law();
   for (int j = 0; j < n; ++j) out.chosen.push_back(get_parameter(base, s.param, s.param == "delta" ? -1 : j));
 
   const std::vector<double> m = sweep_multipliers(s.span, s.points);
-  std::vector<ControllerSpec> specs;
   out.points.resize(m.size());
   for (std::size_t k = 0; k < m.size(); ++k) {
-    specs.push_back(point_spec(base, s.param, out.chosen, m[k]));
-    validate(specs.back(), n);  // a swept value the law rejects stops here, before any run
+    plan.specs.push_back(point_spec(base, s.param, out.chosen, m[k]));
+    validate(plan.specs.back(), n);  // a swept value the law rejects stops here, before any run
     BoundarySweepPoint& p = out.points[k];
     p.index = k;
     p.multiplier = m[k];
     for (int j = 0; j < n; ++j) p.value.push_back(m[k] * out.chosen[static_cast<std::size_t>(j)]);
   }
+  return plan;
+}
 
-  ParallelRunner runner(resolve_threads(static_cast<std::size_t>(s.threads), m.size()));
+void simulate_sweep_point(const Experiment& x, ClosedLoop& loop, const ControllerSpec& spec, BoundarySweepPoint& p) {
+  RunOptions ro;
+  ro.record = true;
+  ro.decimation = std::max(1, x.decimation);
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunResult r = loop.run(spec, ro);
+  p.status = r.status;
+  p.reason = r.reason;
+  p.J = r.J;
+  p.metrics = r.metrics;
+  p.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+BoundarySweep run_boundary_sweep(const Experiment& x, const BoundarySweepSettings& s,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+  BoundarySweepPlan plan = plan_boundary_sweep(x, s);
+  BoundarySweep& out = plan.sweep;
+  const std::size_t points = out.points.size();
+  ParallelRunner runner(resolve_threads(static_cast<std::size_t>(s.threads), points));
   out.threads_used = static_cast<int>(runner.workers());
 
   // One closed loop per worker, built on the worker's first point (a plant is not shared).
   std::vector<std::optional<ClosedLoop>> loops(runner.workers());
-  RunOptions ro;
-  ro.record = true;
-  ro.decimation = std::max(1, x.decimation);
   std::size_t done = 0;
   std::mutex mutex;
-  runner.run(m.size(), [&](std::size_t k, std::size_t worker) {
+  runner.run(points, [&](std::size_t k, std::size_t worker) {
     if (!loops[worker]) loops[worker].emplace(x.make_loop());
-    const auto t0 = std::chrono::steady_clock::now();
-    const RunResult r = loops[worker]->run(specs[k], ro);
-    BoundarySweepPoint& p = out.points[k];
-    p.status = r.status;
-    p.reason = r.reason;
-    p.J = r.J;
-    p.metrics = r.metrics;
-    p.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulate_sweep_point(x, *loops[worker], plan.specs[k], out.points[k]);
     std::lock_guard<std::mutex> lock(mutex);
     ++done;
-    if (progress) progress(done, m.size());
+    if (progress) progress(done, points);
   });
-  return out;
+  return std::move(out);
 }
 
 void validate(const SweepFitSettings& settings) { sweep_fit_fields().validate(settings); }

@@ -47,7 +47,7 @@ struct BoundarySweepPoint {
   std::size_t index = 0;              // k
   double multiplier = 1.0;            // m_k
   std::vector<double> value;          // x_kj per joint (n), unit of e (delta) or of s (Phi)
-  RunStatus status = RunStatus::ok;  // how the run ended
+  RunStatus status = RunStatus::ok;   // how the run ended
   std::string reason;                 // why a run stopped early
   double J = 0.0;                     // method.md §6 cost of the run
   std::vector<JointMetrics> metrics;  // per joint (n); empty if the run did not record them
@@ -56,7 +56,7 @@ struct BoundarySweepPoint {
 
 struct BoundarySweep {
   std::string param;                       // "delta" | "Phi"
-  Law law = Law::rbf_iitsmc;                         // the swept law
+  Law law = Law::rbf_iitsmc;               // the swept law
   std::vector<double> chosen;              // x at m = 1, per joint (n)
   std::vector<BoundarySweepPoint> points;  // by index k (independent of the thread count)
   int threads_used = 1;
@@ -71,6 +71,21 @@ struct BoundarySweep {
 // law rejects (checked before any run starts).
 BoundarySweep run_boundary_sweep(const Experiment& experiment, const BoundarySweepSettings& settings,
                                  const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+// The sweep before any run (for running its points one by one, e.g. as separate jobs): `sweep`
+// with param, law, chosen and every point's index, multiplier and value filled (no results,
+// threads_used = 1), and the controller spec of each point. Throws like run_boundary_sweep,
+// before any run.
+struct BoundarySweepPlan {
+  BoundarySweep sweep;
+  std::vector<ControllerSpec> specs;  // by index k
+};
+BoundarySweepPlan plan_boundary_sweep(const Experiment& experiment, const BoundarySweepSettings& settings);
+
+// Runs one point on `loop` (built by experiment.make_loop()) with `spec`, filling p's status,
+// reason, J, metrics and wall_seconds — what run_boundary_sweep does for every point.
+void simulate_sweep_point(const Experiment& experiment, ClosedLoop& loop, const ControllerSpec& spec,
+                          BoundarySweepPoint& p);
 
 // Fit settings for the sweep's curves. `fit` is passed to fit_curve per curve, except that
 // with a robust loss and relative_loss_scale > 0 its loss_scale is replaced per curve by

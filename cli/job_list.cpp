@@ -1,0 +1,161 @@
+#include "job_list.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+#include "armtune/config/config.hpp"
+#include "armtune/toolkit/run_record.hpp"
+#include "job_lock.hpp"
+#include "study_common.hpp"
+#ifdef ARMTUNE_WITH_MPI
+#include "mpi/job_list_mpi.hpp"
+#endif
+
+namespace armtune::cli {
+
+namespace {
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Runs `pending` in this process; returns the labels of the jobs another process held.
+std::vector<std::size_t> run_here(const JobList& jobs, const std::vector<std::size_t>& pending, JobProgress& progress) {
+  std::vector<std::size_t> held;
+  for (std::size_t k : pending) {
+    std::optional<FileLock> lock = FileLock::acquire(jobs.dir(k) + ".lock", /*wait=*/false);
+    if (!lock) {
+      held.push_back(k);
+      continue;
+    }
+    if (jobs.finished(k)) continue;  // finished by another process since we listed it
+    progress.started(k);
+    const JobResult r = jobs.run(k);
+    commit_job(jobs.dir(k), r.files);
+    progress.ended(k, r.summary);
+  }
+  return held;
+}
+
+}  // namespace
+
+void add_distribution_options(CLI::App* sub, Distribution& d) {
+  sub->add_flag("--mpi", d.mpi,
+                "Spread the jobs over MPI ranks (mpirun -np P armtune ... --mpi): rank 0 hands them out "
+                "and writes every file");
+  sub->add_option("--shard", d.shard_text,
+                  "Run only slice k of N of the jobs (k in 1..N; job j goes to slice j mod N + 1) into the same "
+                  "--out, e.g. one Slurm array task each; a plain re-run then writes the summary")
+      ->type_name("K/N")
+      ->each([&d](const std::string&) { d.shard_given = true; });
+}
+
+void validate(Distribution& d) {
+  if (d.shard_given) {
+    const std::string& s = d.shard_text;
+    const std::size_t slash = s.find('/');
+    std::size_t k = 0, n = 0, used_k = 0, used_n = 0;
+    bool ok = slash != std::string::npos && slash > 0 && slash + 1 < s.size() && s[0] != '-' && s[slash + 1] != '-';
+    if (ok) {
+      try {
+        k = std::stoul(s.substr(0, slash), &used_k);
+        n = std::stoul(s.substr(slash + 1), &used_n);
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    }
+    ok = ok && used_k == slash && used_n == s.size() - slash - 1 && n >= 1 && n <= 100000 && k >= 1 && k <= n;
+    if (!ok) throw ConfigError("--shard = " + s + ": must be K/N with 1 <= K <= N <= 100000 (e.g. 2/8)");
+    d.shard = k;
+    d.shards = n;
+  }
+  if (d.mpi && d.shard_given)
+    throw ConfigError("--shard = " + d.shard_text +
+                      ": cannot be combined with --mpi (rank 0 already spreads the jobs)");
+#ifndef ARMTUNE_WITH_MPI
+  if (d.mpi)
+    throw ConfigError(
+        "--mpi: this armtune was built without MPI (install libopenmpi-dev and configure with -DARMTUNE_MPI=ON), "
+        "or use --shard k/N");
+#endif
+}
+
+void claim_job_folder(const JobFolder& folder) {
+  const std::optional<FileLock> lock = FileLock::acquire(folder.dir + "/study.json.lock", /*wait=*/true);
+  claim_output_dir(folder.dir, folder.command, folder.settings);
+}
+
+std::vector<std::size_t> unfinished_jobs(const JobList& jobs, std::size_t shard, std::size_t shards,
+                                         std::size_t& finished) {
+  std::vector<std::size_t> pending;
+  finished = 0;
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (shards > 0 && k % shards != shard - 1) continue;
+    if (jobs.finished(k))
+      ++finished;
+    else
+      pending.push_back(k);
+  }
+  return pending;
+}
+
+void commit_job(const std::string& dir, const std::vector<JobFile>& files) {
+  for (const JobFile& f : files) write_file_atomic(dir + "/" + f.name, f.content);
+}
+
+std::string unfinished_labels(const JobList& jobs, const std::vector<std::size_t>& which) {
+  std::string s;
+  for (std::size_t k : which) s += (s.empty() ? "" : ", ") + jobs.label(k);
+  return s;
+}
+
+JobProgress::JobProgress(const JobList& jobs, std::string command, std::size_t finished, std::size_t to_do)
+    : jobs_(jobs), command_(std::move(command)), finished_(finished), to_do_(to_do), start_(now_seconds()) {}
+
+void JobProgress::started(std::size_t k, const std::string& where) {
+  ++started_;
+  std::fprintf(stderr, "%s: %s%s (%zu of %zu to do)%s\n", command_.c_str(), jobs_.label(k).c_str(),
+               jobs_.start_note(k).c_str(), started_, to_do_, where.c_str());
+}
+
+void JobProgress::ended(std::size_t k, const std::string& summary) {
+  ++ended_;
+  const double el = now_seconds() - start_;
+  const double left = el / static_cast<double>(ended_) * static_cast<double>(to_do_ - ended_);
+  std::fprintf(stderr, "%s: %s: %s; %zu/%zu %s done, %.0f s elapsed, ~%.0f s left\n", command_.c_str(),
+               jobs_.label(k).c_str(), summary.c_str(), finished_ + ended_, finished_ + to_do_, jobs_.noun(), el, left);
+}
+
+std::optional<int> run_job_list(const JobList& jobs, const JobFolder& folder, const Distribution& d) {
+#ifdef ARMTUNE_WITH_MPI
+  if (d.mpi) return run_job_list_mpi(jobs, folder);
+#endif
+  claim_job_folder(folder);
+  if (!folder.header.empty()) std::fprintf(stderr, "%s\n", folder.header.c_str());
+  std::size_t finished = 0;
+  const std::vector<std::size_t> pending = unfinished_jobs(jobs, d.shard, d.shards, finished);
+  const std::string slice = d.shards ? " of shard " + d.shard_text : "";
+  if (finished > 0)
+    std::fprintf(stderr, "%s: skipping %zu finished %s%s (of %zu); %zu to do\n", folder.command.c_str(), finished,
+                 jobs.noun(), slice.c_str(), finished + pending.size(), pending.size());
+  JobProgress progress(jobs, folder.command, finished, pending.size());
+  const std::vector<std::size_t> held = run_here(jobs, pending, progress);
+  if (!held.empty())
+    std::fprintf(stderr, "%s: %zu %s held by another process, left to it: %s\n", folder.command.c_str(), held.size(),
+                 jobs.noun(), unfinished_labels(jobs, held).c_str());
+  std::size_t all_finished = 0;
+  const std::vector<std::size_t> missing = unfinished_jobs(jobs, 0, 0, all_finished);
+  if (missing.empty()) return std::nullopt;
+  if (d.shards > 0 && held.empty()) {
+    std::fprintf(stderr,
+                 "%s: shard %s done; %zu %s of other shards still missing, so no summary yet (re-run without "
+                 "--shard once they are finished: it only summarises)\n",
+                 folder.command.c_str(), d.shard_text.c_str(), missing.size(), jobs.noun());
+    return 0;
+  }
+  std::fprintf(stderr, "%s: not summarised: %zu %s not finished (%s); re-run the same command to complete them\n",
+               folder.command.c_str(), missing.size(), jobs.noun(), unfinished_labels(jobs, missing).c_str());
+  return 1;
+}
+
+}  // namespace armtune::cli
