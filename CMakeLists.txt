@@ -92,6 +92,19 @@ file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(armtune_cli ${cli_srcs})
 set_target_properties(armtune_cli PROPERTIES OUTPUT_NAME armtune)
 target_link_libraries(armtune_cli PRIVATE armtune::armtune CLI11::CLI11 armtune_warnings)
+# `--mpi` (issue 15): on when an MPI is found (Debian: libopenmpi-dev). Its driver lives in
+# cli/mpi/, outside the cli/*.cpp glob, so a binary without MPI has none of its code.
+find_package(MPI COMPONENTS CXX QUIET)
+option(ARMTUNE_MPI "Build armtune's --mpi job distribution (needs MPI, e.g. libopenmpi-dev)" ${MPI_CXX_FOUND})
+if(ARMTUNE_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "ARMTUNE_MPI is ON but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+  target_sources(armtune_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi/job_list_mpi.cpp)
+  target_link_libraries(armtune_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(armtune_cli PRIVATE ARMTUNE_WITH_MPI=1)
+  message(STATUS "armtune: --mpi enabled (${MPIEXEC_EXECUTABLE})")
+endif()
 
 install(TARGETS armtune_config armtune_plants armtune_toolkit armtune_optimisers armtune_analysis armtune_all
   EXPORT armtuneTargets

@@ -16,13 +16,13 @@
 #ifndef ARMTUNE_TESTS_ALLOC_COUNTER_HPP
 #define ARMTUNE_TESTS_ALLOC_COUNTER_HPP
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
-
-#include <Eigen/Core>
-#include <gtest/gtest.h>
 
 // The allocator the counted functions forward to: glibc's, or — in an AddressSanitizer build
 // (the debug preset), where free() is ASan's — ASan's own entry points, so that every block is
@@ -63,7 +63,9 @@ namespace detail {
 inline std::atomic<long> g_heap_allocations{0};
 // Not instrumented by AddressSanitizer: ASan calls malloc while it sets itself up, before its
 // shadow memory exists.
-[[gnu::no_sanitize_address]] inline void note_heap_allocation() noexcept { g_heap_allocations.fetch_add(1, std::memory_order_relaxed); }
+[[gnu::no_sanitize_address]] inline void note_heap_allocation() noexcept {
+  g_heap_allocations.fetch_add(1, std::memory_order_relaxed);
+}
 }  // namespace detail
 
 // Heap allocations of the whole process (all threads) since it started.

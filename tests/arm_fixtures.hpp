@@ -123,7 +123,9 @@ inline ArmModel random_arm(int n, unsigned seed) {
 inline ArmModel random_placed_arm(int n, unsigned seed) {
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const auto translation = [&](double scale) { return Eigen::Vector3d(scale * u(gen), scale * u(gen), scale * u(gen)); };
+  const auto translation = [&](double scale) {
+    return Eigen::Vector3d(scale * u(gen), scale * u(gen), scale * u(gen));
+  };
   ArmModel m;
   m.name = "placed";
   for (int k = 0; k < n; ++k) {
@@ -133,13 +135,24 @@ inline ArmModel random_placed_arm(int n, unsigned seed) {
     if (kind == 4) R = random_rotation(gen);
     Eigen::Vector3d axis;
     switch ((k + 2 * static_cast<int>(seed)) % 5) {
-      case 0: axis = Eigen::Vector3d::UnitX(); break;
-      case 1: axis = Eigen::Vector3d::UnitY(); break;
-      case 2: axis = Eigen::Vector3d::UnitZ(); break;
-      case 3: axis = -Eigen::Vector3d::UnitZ(); break;
-      default: axis = Eigen::Vector3d(u(gen), u(gen), u(gen)); break;
+      case 0:
+        axis = Eigen::Vector3d::UnitX();
+        break;
+      case 1:
+        axis = Eigen::Vector3d::UnitY();
+        break;
+      case 2:
+        axis = Eigen::Vector3d::UnitZ();
+        break;
+      case 3:
+        axis = -Eigen::Vector3d::UnitZ();
+        break;
+      default:
+        axis = Eigen::Vector3d(u(gen), u(gen), u(gen));
+        break;
     }
-    m.joints.push_back(make_joint("j" + std::to_string(k + 1), make_placement(R, translation(0.2)), axis, 0.3 * u(gen)));
+    m.joints.push_back(
+        make_joint("j" + std::to_string(k + 1), make_placement(R, translation(0.2)), axis, 0.3 * u(gen)));
     Link l;
     l.name = "l" + std::to_string(k + 1);
     l.mass = 1.6 + 1.4 * u(gen);

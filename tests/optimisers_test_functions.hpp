@@ -138,8 +138,7 @@ class MappedFunction : public Objective {
 // Any cost given as a function of the normalised point (for constructed landscapes).
 class LambdaObjective : public Objective {
  public:
-  LambdaObjective(std::size_t dimension, std::function<double(const double*)> f,
-                  std::size_t workers = 1)
+  LambdaObjective(std::size_t dimension, std::function<double(const double*)> f, std::size_t workers = 1)
       : d_(dimension), workers_(workers), f_(std::move(f)) {}
   std::size_t dimension() const override { return d_; }
   std::size_t max_workers() const override { return workers_; }
