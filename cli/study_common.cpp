@@ -58,7 +58,7 @@ std::string optimizer_dir_name(const std::string& optimizer) {
 
 nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nlohmann::json& extra) {
   nlohmann::json config = nlohmann::json::parse(x.doc->to_json());
-  for (const char* k : {"base", "study", "sweep_weights", "sweep_boundary"}) config.erase(k);
+  for (const char* k : {"base", "study", "sweep_weights", "sweep_boundary", "benchmark"}) config.erase(k);
   if (config.contains("tuning")) {
     config["tuning"].erase("threads");
     config["tuning"].erase("optimizer");

@@ -1,4 +1,4 @@
-// What `armtune study` and `armtune sweep-weights` share: the settings fingerprint that keeps
+// What `armtune study`, `armtune sweep-weights` and `armtune benchmark` share: the settings fingerprint that keeps
 // one output directory to one study, resumable run directories (a run counts as finished once
 // its record.json exists — written atomically and last), tuning runs as a job list (run in one
 // process, as shards or over MPI by job_list.hpp), and reading finished runs back.
@@ -44,10 +44,12 @@ struct TuneJob {
   const Experiment* x = nullptr;
   TuningConfig tuning;  // optimiser and budget already chosen
   std::uint64_t seed = 0;
-  std::string command;   // "study" | "sweep-weights", stored in the record
+  std::string command;   // "study" | "sweep-weights" | "benchmark", stored in the record
   nlohmann::json extra;  // stored under record["study"] (must hold "fingerprint")
-  // Optional (e.g. the benchmark's validation runs): called after the tuning run, before the
-  // files are committed; may add files (committed before record.json) and fields to the record.
+  // Optional (e.g. the benchmark's re-simulation on its validation scenarios): called after the
+  // tuning run with the job's files so far (convergence.csv, best_params.toml), before anything
+  // is committed; may add files (committed before record.json, so they are part of a finished
+  // run) and fields to the record. Writes nothing itself (an MPI worker has no output folder).
   std::function<void(const TuneResult&, std::vector<JobFile>& files, nlohmann::json& record)> more;
 };
 

@@ -6,6 +6,7 @@
 #ifndef ARMTUNE_TESTS_JOB_TEST_HELPERS_HPP
 #define ARMTUNE_TESTS_JOB_TEST_HELPERS_HPP
 
+#include <fstream>
 #include <regex>
 #include <string>
 #include <vector>
@@ -114,6 +115,27 @@ inline std::string tiny_study() {
 inline std::string tiny_sweep(const std::string& param) {
   return "sweep-boundary --config '" + std::string(ARMTUNE_SOURCE_DIR) + "/configs/paper.toml' --param " + param +
          " --plant analytic --set scenario.horizon=0.5 --set metrics.t_ss=0.2 --points 5 --threads 1";
+}
+
+// A benchmark of 2 laws x 2 runs of 8 evaluations of 0.5 s runs (swarms of 4), each re-simulated
+// on the training scenario and one held-out scenario (a heavier load): its config is written into
+// the scratch directory on first use.
+inline std::string tiny_benchmark() {
+  const std::filesystem::path c = scratch_dir() / "tiny-benchmark.toml";
+  if (!std::filesystem::exists(c))
+    std::ofstream(c)
+        << "base = \"" << ARMTUNE_SOURCE_DIR << "/configs/benchmark-quick.toml\"\n"
+        << "[scenario]\nhorizon = 0.5\nimpact = []\n[metrics]\nt_ss = 0.2\n"
+        << "[tuning]\nbudget = 8\niterations = 1\n[tuning.aspso]\nswarm_size = 4\n"
+        << "[benchmark]\nlaws = [\"itsmc\", \"rbf-iitsmc\"]\nruns = 2\nseed_base = 3\n"
+        << "[[benchmark.validation]]\nname = \"heavy\"\nset = [\"scenario.perturbation.mass_factor=1.4\"]\n";
+  return "benchmark --config '" + c.string() + "' --threads 1";
+}
+// A weight sweep of one weight (the nominal case and ±20 %), one run of 8 evaluations each.
+inline std::string tiny_sweep_weights() {
+  return "sweep-weights --config '" + std::string(ARMTUNE_SOURCE_DIR) +
+         "/configs/study-quick.toml' --set tuning.aspso.swarm_size=4 --set scenario.horizon=0.5 "
+         "--set metrics.t_ss=0.2 --budget 8 --weights w_ss --runs 1 --threads 1";
 }
 
 // " --out '<d>'".

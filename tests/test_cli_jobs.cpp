@@ -3,7 +3,8 @@
 // process (every best_params.toml, record, convergence log and the summary's cost and statistics
 // columns byte for byte; timing fields excepted, job_test_helpers.hpp); a job whose lock another
 // process holds is left to it (and the run says it is not complete); bad --shard values refused
-// with exit code 2 and nothing written.
+// with exit code 2 and nothing written. Shards of a benchmark (its validation.csv files too) and
+// of a weight sweep, run one after the other, equal one process.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
@@ -11,6 +12,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "job_test_helpers.hpp"
 
@@ -93,6 +95,43 @@ TEST(CliJobs, SweepBoundaryShardsEqualOneProcess) {
   const test::CliOutput again = test::run_cli(kSweep + test::out_flag(d), "sweep_again");
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.err.find("skipping 5 finished points"), std::string::npos) << again.err;
+  test::expect_same_results(one, d);
+}
+
+// Runs `cmd` as shards `slices` one after the other into `d`; the last finds every job done and
+// summarises (the earlier ones do not).
+void run_shards(const std::string& cmd, const fs::path& d, const std::vector<std::string>& slices) {
+  for (std::size_t i = 0; i < slices.size(); ++i) {
+    const test::CliOutput s = test::run_cli(cmd + test::out_flag(d) + " --shard " + slices[i], "shard");
+    ASSERT_EQ(s.code, 0) << slices[i] << ": " << s.err;
+    const bool last = i + 1 == slices.size();
+    EXPECT_EQ(s.err.find("so no summary yet") == std::string::npos, last) << slices[i] << ": " << s.err;
+  }
+}
+
+TEST(CliJobs, BenchmarkShardsEqualOneProcess) {
+  const std::string cmd = test::tiny_benchmark();
+  const fs::path one = test::scratch_dir() / "benchmark_single", d = test::scratch_dir() / "benchmark_shards";
+  const test::CliOutput single = test::run_cli(cmd + test::out_flag(one), "benchmark_single");
+  ASSERT_EQ(single.code, 0) << single.err;
+  run_shards(cmd, d, {"2/2", "1/2"});
+  // benchmark.csv, summary.csv/md, every best_params.toml, validation.csv, record and log.
+  test::expect_same_results(one, d);
+  for (const char* law : {"itsmc", "rbf-iitsmc"}) {
+    for (const char* r : {"1", "2"}) {
+      EXPECT_TRUE(fs::exists(d / "runs" / law / r / "validation.csv")) << law << r;
+    }
+  }
+  EXPECT_EQ(test::read_text(one / "benchmark.csv"), test::read_text(d / "benchmark.csv"));
+  EXPECT_EQ(test::read_text(one / "summary.csv"), test::read_text(d / "summary.csv"));
+}
+
+TEST(CliJobs, SweepWeightsShardsEqualOneProcess) {
+  const std::string cmd = test::tiny_sweep_weights();
+  const fs::path one = test::scratch_dir() / "weights_single", d = test::scratch_dir() / "weights_shards";
+  const test::CliOutput single = test::run_cli(cmd + test::out_flag(one), "weights_single");
+  ASSERT_EQ(single.code, 0) << single.err;
+  run_shards(cmd, d, {"1/2", "2/2"});
   test::expect_same_results(one, d);
 }
 

@@ -1,5 +1,5 @@
 // `--mpi` (issue 15), built only with ARMTUNE_MPI: `mpirun --oversubscribe -np 3` and `-np 2`
-// give the same results as one process (study and sweep-boundary; timing fields excepted,
+// give the same results as one process (study, benchmark and sweep-boundary; timing fields excepted,
 // job_test_helpers.hpp); resume works across modes (a shard first, MPI for the rest); a worker
 // rank that aborts after its first job takes the run down with a non-zero exit, rank 0 names
 // the jobs not finished, and a plain re-run completes them to the same results.
@@ -58,6 +58,18 @@ TEST(CliMpi, SweepBoundaryOnThreeRanksEqualsOneProcess) {
   const test::CliOutput r = test::run_shell(mpirun(3) + kSweep + test::out_flag(d) + " --mpi", "sweep_mpi");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   test::expect_same_results(one, d);
+}
+
+TEST(CliMpi, BenchmarkOnThreeRanksEqualsOneProcess) {
+  const std::string cmd = test::tiny_benchmark();
+  const fs::path& one = single(cmd, "benchmark_single");
+  const fs::path d = test::scratch_dir() / "benchmark_np3";
+  const test::CliOutput r = test::run_shell(mpirun(3) + cmd + test::out_flag(d) + " --mpi", "benchmark_mpi");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("on rank 2"), std::string::npos) << r.err;
+  // Every validation.csv travels back to rank 0 with its run's other files.
+  test::expect_same_results(one, d);
+  EXPECT_EQ(test::read_text(one / "benchmark.csv"), test::read_text(d / "benchmark.csv"));
 }
 
 TEST(CliMpi, ResumesAShardedRun) {
