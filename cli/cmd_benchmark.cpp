@@ -1,10 +1,15 @@
 // armtune benchmark: every law tuned K times at one budget and optimiser, each run's best θ
 // re-simulated on the training scenario and on held-out validation scenarios, with rank tests
 // against RBF-IITSMC (issue 11; method.md §8.7; docs/law-benchmark.md). Runs through the study
-// machinery (study_common.hpp): a job is one (law, run), resumable like a study.
+// machinery (study_common.hpp): a job is one (law, run) of a job list (job_list.hpp), so it resumes
+// like a study and spreads over --shard k/N slices or MPI ranks (issue 15).
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "armtune/analysis/benchmark_summary.hpp"
 #include "armtune/analysis/study_config.hpp"
@@ -21,6 +26,8 @@ namespace armtune::cli {
 
 namespace {
 
+namespace fs = std::filesystem;
+
 constexpr const char* kReferenceLaw = "rbf-iitsmc";
 
 struct BenchmarkOptions {
@@ -34,6 +41,7 @@ struct BenchmarkOptions {
   long lanes = -1;
   std::string out = "out/benchmark";
   bool plots = false;
+  Distribution dist;
 };
 
 // Everything a benchmark runs, validated before any work.
@@ -92,6 +100,29 @@ BenchmarkPlan make_plan(const BenchmarkOptions& o) {
   return p;
 }
 
+// The training config for `law` with the values of a run's best_params.toml (`params`, not yet
+// on disk: a job writes nothing, so the text goes through a private temporary file).
+Loaded load_with_params(ExperimentArgs a, const std::string& law, const JobFile& params) {
+  std::string path = (fs::temp_directory_path() / "armtune-params-XXXXXX").string();
+  const int fd = mkstemp(path.data());
+  if (fd < 0) throw std::runtime_error("cannot create a temporary file for " + params.name + " in " + path);
+  close(fd);
+  struct Remove {
+    std::string p;
+    ~Remove() { std::remove(p.c_str()); }
+  } remove{path};
+  write_file_atomic(path, params.content);
+  a.law = law;
+  a.params = path;
+  return load_config(a);
+}
+
+const JobFile& job_file(const std::vector<JobFile>& files, const std::string& name) {
+  for (const JobFile& f : files)
+    if (f.name == name) return f;
+  throw std::logic_error("benchmark: a run produced no " + name);
+}
+
 std::string run_dir(const std::string& out, const std::string& law, std::size_t r) {
   return out + "/runs/" + law + "/" + std::to_string(r);
 }
@@ -114,16 +145,15 @@ std::vector<TuneJob> benchmark_jobs(const BenchmarkOptions& o, const BenchmarkPl
       j.command = "benchmark";
       j.extra = {
           {"fingerprint", p.fingerprint}, {"law", law}, {"run", r}, {"seed_base", p.b.seed_base}, {"seed", j.seed}};
-      ExperimentArgs with_params = o.x;
-      with_params.law = law;
-      j.after_tune = [with_params, scenarios, r](const TuneJob& job, const TuneResult&) mutable {
+      j.more = [train = o.x, law, scenarios, r, space = j.tuning.space, seed = j.seed, label = j.label,
+                lanes = j.tuning.lanes](
+                   const TuneResult&, std::vector<JobFile>& files, nlohmann::json&) {
         // The tuned values as written to best_params.toml, so a resumed benchmark and this one
         // re-simulate the same bits (the file round-trips every double).
-        with_params.params = job.dir + "/best_params.toml";
-        const Loaded tuned = load_config(with_params);
-        const std::vector<BenchmarkRow> rows = resimulate_run(*scenarios, job.tuning.space, tuned.x.selected(), r,
-                                                              job.seed, "benchmark " + job.label, job.tuning.lanes);
-        write_file_atomic(job.dir + "/validation.csv", validation_csv(rows));
+        const Loaded tuned = load_with_params(train, law, job_file(files, "best_params.toml"));
+        const std::vector<BenchmarkRow> rows =
+            resimulate_run(*scenarios, space, tuned.x.selected(), r, seed, "benchmark " + label, lanes);
+        files.push_back({"validation.csv", validation_csv(rows)});
       };
       jobs.push_back(std::move(j));
     }
@@ -179,14 +209,18 @@ void write_plots(const BenchmarkOptions& o, const BenchmarkPlan& p, const std::v
 }
 
 int run_benchmark(const BenchmarkOptions& o) {
+  Distribution dist = o.dist;
+  validate(dist);
   const BenchmarkPlan p = make_plan(o);
-  claim_output_dir(o.out, "benchmark", p.settings);
   const std::vector<TuneJob> jobs = benchmark_jobs(o, p);
-  std::fprintf(stderr,
-               "benchmark: %zu laws x %zu runs with %s, budget %zu evaluations each, %zu scenarios, output %s\n",
-               p.b.laws.size(), p.b.runs, p.b.optimizer.c_str(), jobs.front().tuning.stop.max_evaluations,
-               p.scenario_names.size(), o.out.c_str());
-  run_jobs(jobs, "benchmark");
+  char header[512];
+  std::snprintf(header, sizeof header,
+                "benchmark: %zu laws x %zu runs with %s, budget %zu evaluations each, %zu scenarios, output %s",
+                p.b.laws.size(), p.b.runs, p.b.optimizer.c_str(), jobs.front().tuning.stop.max_evaluations,
+                p.scenario_names.size(), o.out.c_str());
+  if (const std::optional<int> code =
+          run_job_list(TuneJobList(jobs, "benchmark"), {o.out, "benchmark", p.settings, header}, dist))
+    return *code;
 
   // Read back from the run directories, so a resumed benchmark writes the same bytes.
   std::vector<BenchmarkRow> rows;
@@ -237,6 +271,7 @@ void register_benchmark(Registry& r) {
   sub->add_flag("--plots", o->plots, "Write boxplot_<scenario>.png: J per run and law, one figure per scenario");
   add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
+  add_distribution_options(sub, o->dist);
   r.add(sub, [o, sub] {
     o->laws_given = sub->count("--laws") > 0;
     o->law_given = sub->count("--law") > 0;

@@ -1,7 +1,7 @@
-// What `armtune study` and `armtune sweep-weights` share: the settings fingerprint that keeps
+// What `armtune study`, `armtune sweep-weights` and `armtune benchmark` share: the settings fingerprint that keeps
 // one output directory to one study, resumable run directories (a run counts as finished once
-// its record.json exists — written atomically and last), the sequential run loop with an ETA
-// over all runs, and reading finished runs back.
+// its record.json exists — written atomically and last), tuning runs as a job list (run in one
+// process, as shards or over MPI by job_list.hpp), and reading finished runs back.
 #pragma once
 
 #include <cstdint>
@@ -15,8 +15,9 @@
 #include "armtune/config/config.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
-#include "tune_outputs.hpp"
 #include "ensemble.hpp"
+#include "job_list.hpp"
+#include "tune_outputs.hpp"
 
 namespace armtune::cli {
 
@@ -46,28 +47,36 @@ struct TuneJob {
   std::uint64_t seed = 0;
   std::string command;   // "study" | "sweep-weights" | "benchmark", stored in the record
   nlohmann::json extra;  // stored under record["study"] (must hold "fingerprint")
-  // Called once the run's convergence.csv and best_params.toml are written and before its
-  // record.json (so what it writes into `dir` is part of the finished run), e.g. the benchmark's
-  // re-simulation on the validation scenarios. Empty: nothing.
-  std::function<void(const TuneJob&, const TuneResult&)> after_tune;
+  // Optional (e.g. the benchmark's re-simulation on its validation scenarios): called after the
+  // tuning run with the job's files so far (convergence.csv, best_params.toml), before anything
+  // is committed; may add files (committed before record.json, so they are part of a finished
+  // run) and fields to the record. Writes nothing itself (an MPI worker has no output folder).
+  std::function<void(const TuneResult&, std::vector<JobFile>& files, nlohmann::json& record)> more;
   const Ensemble* ensemble = nullptr;  // [tuning.ensemble]'s members, or null: x alone
 };
 
 // True when dir/record.json exists.
 bool run_finished(const std::string& dir);
 
-// Runs one job whatever its state: tunes, writes convergence.csv and best_params.toml, calls
-// after_tune, then writes record.json (atomically and last: it marks the run finished). The unit
-// of work of run_jobs (and of any other distribution of a job list). `progress_label`: the label
-// of the tuner's progress lines.
-TuneResult run_one_job(const TuneJob& job, const std::string& progress_label);
+// A list of tuning runs as a job list (job_list.hpp): job k is jobs[k]; it writes
+// convergence.csv, best_params.toml, then record.json (the commit marker); finished(k) also
+// checks that the record carries the job's fingerprint. `what` prefixes messages ("study").
+// While a job runs, the process running it writes its live log <dir>/progress.jsonl
+// (progress_log.hpp) there: under MPI on the worker's host, at the same path.
+class TuneJobList : public JobList {
+ public:
+  TuneJobList(const std::vector<TuneJob>& jobs, std::string what) : jobs_(jobs), what_(std::move(what)) {}
+  std::size_t size() const override { return jobs_.size(); }
+  std::string dir(std::size_t k) const override { return jobs_[k].dir; }
+  std::string label(std::size_t k) const override { return jobs_[k].label; }
+  std::string start_note(std::size_t k) const override;
+  bool finished(std::size_t k) const override;
+  JobResult run(std::size_t k) const override;
 
-// Runs the unfinished jobs in order (a finished one is skipped; "skipping N finished runs" on
-// stderr), writing each run's progress.jsonl while it runs (progress_log.hpp), its convergence.csv
-// and best_params.toml, then record.json, as soon as it ends. Progress on stderr: the running job, its best J, runs
-// done and an ETA over all the runs still to do. Throws ConfigError (exit 2) if a finished run's record carries another
-// fingerprint than its job.
-void run_jobs(const std::vector<TuneJob>& jobs, const std::string& what);
+ private:
+  const std::vector<TuneJob>& jobs_;
+  std::string what_;
+};
 
 // A finished run read back from dir/record.json (and convergence.csv for the curves).
 struct FinishedRun {
