@@ -272,3 +272,28 @@ TEST(AnalysisBounds, BadInputsThrowWithNames) {
 
 }  // namespace
 }  // namespace armtune
+
+// Issue 14: at δ = 1e300 and 1e-300 the sampled values overflow / underflow; the check must not
+// report a false violation, and E(α,δ)/δ^α, L(α,δ)/δ^{α−1} and observed/bound must be those at
+// δ = 1 (φ_δ is homogeneous: φ_δ(δu) = δ^α φ_1(u)).
+TEST(AnalysisBounds, ExtremeDeltaGivesNoFalseVerdictAndScalesExactly) {
+  for (double alpha : {0.2, 0.6, 0.95}) {
+    const armtune::BoundCheck unit = armtune::check_bounds(alpha, 1.0);
+    ASSERT_TRUE(unit.theorem_holds());
+    for (double delta : {1e300, 1e-300, 1e150, 1e-150}) {
+      const armtune::BoundCheck r = armtune::check_bounds(alpha, delta);
+      EXPECT_TRUE(r.theorem_holds()) << alpha << " " << delta;
+      for (const auto& [name, ok] : r.checks) {
+        if (name != "c1" && name != "c1_at_zero") {
+          EXPECT_TRUE(ok) << name << " at delta " << delta;
+        }
+      }
+      EXPECT_TRUE(std::isfinite(r.error_numeric) && std::isfinite(r.lipschitz_numeric)) << delta;
+      EXPECT_NEAR(r.error_bound / std::pow(delta, alpha), unit.error_bound, 1e-12 * unit.error_bound) << delta;
+      EXPECT_NEAR(r.lipschitz_bound / std::pow(delta, alpha - 1.0), unit.lipschitz_bound,
+                  1e-12 * unit.lipschitz_bound)
+          << delta;
+      EXPECT_NEAR(r.error_numeric / r.error_bound, unit.error_numeric / unit.error_bound, 1e-12) << delta;
+    }
+  }
+}

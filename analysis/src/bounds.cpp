@@ -140,8 +140,35 @@ bool BoundCheck::theorem_holds() const {
   return true;
 }
 
+namespace {
+// Outside this band x·|x|^α over the sampled range [−range·δ, range·δ] can overflow or
+// underflow, so the check is run at δ = 1 and scaled (method.md §2.1: φ_δ(δu) = δ^α φ_1(u) and
+// ψ(δu) = δ^α ψ(u) exactly, so errors scale by δ^α, difference quotients by δ^{α−1}, points by δ,
+// and every verdict is the same as at δ = 1).
+constexpr double kDirectDeltaMin = 1e-100, kDirectDeltaMax = 1e100;
+
+BoundCheck scaled_check(double alpha, double delta, const BoundCheckSettings& s) {
+  BoundCheck r = check_bounds(alpha, 1.0, s);
+  const double e = std::pow(delta, alpha), q = std::pow(delta, alpha - 1.0);
+  BoundCheck unit = r;
+  r.delta = delta;
+  r.lipschitz_bound = unit.lipschitz_bound * q;
+  r.error_bound = unit.error_bound * e;
+  r.lipschitz_numeric = unit.lipschitz_numeric * q;
+  r.lipschitz_x = unit.lipschitz_x * delta;
+  r.error_numeric = unit.error_numeric * e;
+  r.error_x = unit.error_x * delta;
+  r.largest_random_quotient = unit.largest_random_quotient * q;
+  r.continuity_gap = unit.continuity_gap * e;
+  r.derivative_jump = unit.derivative_jump * q;
+  r.derivative_jump_at_zero = unit.derivative_jump_at_zero * q;
+  return r;
+}
+}  // namespace
+
 BoundCheck check_bounds(double alpha, double delta, const BoundCheckSettings& s) {
   require_alpha_delta("check_bounds", alpha, delta);
+  if (delta < kDirectDeltaMin || delta > kDirectDeltaMax) return scaled_check(alpha, delta, s);
   if (s.samples < 101) {
     throw std::invalid_argument("BoundCheckSettings.samples must be >= 101, got " +
                                 std::to_string(s.samples));
