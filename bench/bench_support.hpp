@@ -65,7 +65,7 @@ class PlantStepper final : public Stepper {
 // impact): kind "analytic" (integrator ode3 | rk4) or "ode", step h = 1e-4 s.
 std::unique_ptr<PlantStepper> make_paper_plant_stepper(const std::string& kind, Integrator integrator);
 
-// The computed-torque loop of the peer comparison (SPEC §4 computed-torque law of
+// The computed-torque loop of the peer comparison (method.md §3.2 computed-torque law of
 // [controllers.computed-torque], nominal model, T_c = h): initial state q_d(0) + e(0), then per
 // tick k: reference at t_k = k h, tau from the law, one step of `stepper`.
 // ticks: number of steps; q_log: (ticks + 1) × n rows, row k = q at t_k (row 0 the initial

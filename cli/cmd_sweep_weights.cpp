@@ -1,5 +1,5 @@
-// armtune sweep-weights: re-tune with each cost weight raised and lowered (paper Table 5; SPEC
-// §8 "Cost-weight sensitivity"; issue 5).
+// armtune sweep-weights: re-tune with each cost weight raised and lowered (paper Table 5; method.md
+// §8.4; issue 5).
 #include <cstdio>
 #include <memory>
 #include <optional>

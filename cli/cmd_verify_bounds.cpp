@@ -1,4 +1,4 @@
-// armtune verify-bounds: Theorem 1 and Corollary 1 of SPEC §2 checked numerically (SPEC §8
+// armtune verify-bounds: Theorem 1 and Corollary 1 of method.md §2.1 checked numerically (§8.1,
 // "Bound checks", issue 6) — at one (α, δ), over a table of α and δ, or along the error
 // signals of a recorded run.
 //
@@ -7,7 +7,7 @@
 // check is reported first); 2 bad input (α ∉ (0,1), δ ≤ 0, ε̄ or L̄ ≤ 0 or only one of them,
 // unreadable files …), nothing written.
 //
-// C¹: SPEC §2 claims φ_δ is C¹, but φ_δ' jumps at |x| = δ from (1+α)δ^{α−1} to αδ^{α−1}. The
+// C¹: φ_δ was once thought C¹ (method.md §9.3), but φ_δ' jumps at |x| = δ from (1+α)δ^{α−1} to αδ^{α−1}. The
 // analysis reports that measured property (c1 = false) separately from the checks; it never
 // affects the exit code.
 #include <cmath>
@@ -47,7 +47,7 @@ struct VerifyOptions {
 };
 
 const char* kC1Note =
-    "SPEC §2 says phi_delta is C1; it is not at |x| = delta: the slope jumps from (1+alpha) "
+    "docs/method.md §2.1: phi_delta is not C1 at |x| = delta: the slope jumps from (1+alpha) "
     "delta^(alpha-1) inside to alpha delta^(alpha-1) outside (a jump of delta^(alpha-1)). It is C1 "
     "at 0 and everywhere else. Reported as measured; not part of Theorem 1's checks or the exit code.";
 

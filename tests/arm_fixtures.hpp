@@ -1,4 +1,4 @@
-// Arms built in code for tests: the UR3 of SPEC §1 (the same numbers as configs/arms/ur3.toml,
+// Arms built in code for tests: the UR3 of method.md §1.1 (the same numbers as configs/arms/ur3.toml,
 // so a test can check the loader against it) and random serial arms of any length.
 #pragma once
 

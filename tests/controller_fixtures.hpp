@@ -30,7 +30,7 @@ using Eigen::VectorXd;
 constexpr int kN = 6;
 constexpr double kPi = 3.14159265358979323846;
 
-// ---- SPEC §2 operators, written here from the formulas (not the library's) -----------------
+// ---- method.md §2.1 operators, written here from the formulas (not the library's) -----------
 inline double sgn(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 inline double sat1(double x) { return std::max(-1.0, std::min(1.0, x)); }
 inline double psi_ref(double x, double a) { return std::pow(std::abs(x), a) * sgn(x); }
@@ -156,7 +156,7 @@ inline NominalTerms nominal_terms(const ArmModel& m, const VectorXd& q, const Ve
   return t;
 }
 
-// τ_eq + τ_sw of SPEC §4 for a given virtual reference: M0 ddq_r + C0 dq_r + G0 − M0 reach.
+// τ_eq + τ_sw of method.md (3.3) for a given virtual reference: M0 ddq_r + C0 dq_r + G0 − M0 reach.
 inline VectorXd spec_torque(const NominalTerms& nt, const VectorXd& dq_r, const VectorXd& ddq_r, const VectorXd& reach) {
   return nt.M * ddq_r + nt.C * dq_r + nt.G - nt.M * reach;
 }

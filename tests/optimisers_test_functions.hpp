@@ -1,4 +1,4 @@
-// Reference problems for the optimiser tests (SPEC §7): classic test functions mapped from the
+// Reference problems for the optimiser tests (method.md §7): classic test functions mapped from the
 // normalised box [0,1]^D to their usual domains, with known minima (0 at the optimum).
 #pragma once
 
@@ -60,7 +60,7 @@ class MappedFunction : public Objective {
 
   // Sphere, Rosenbrock and Rastrigin are sums of non-negative terms: they are accumulated one
   // term at a time and stop once the partial sum exceeds `bound` (returning it, truncated) —
-  // an honest bound as SPEC §6 asks. Ackley is not such a sum and ignores the bound.
+  // an honest bound (method.md §6.3). Ackley is not such a sum and ignores the bound.
   Evaluation evaluate(const double* x, double bound, std::size_t worker) const override {
     calls_.fetch_add(1, std::memory_order_relaxed);
     if (worker >= workers_) worker_error_ = true;

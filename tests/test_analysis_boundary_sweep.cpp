@@ -1,4 +1,4 @@
-// Boundary-layer sweep (SPEC §8): the multipliers are log-spaced as documented, the swept value
+// Boundary-layer sweep (method.md §8.2): the multipliers are log-spaced as documented, the swept value
 // reaches the controller, results do not depend on the thread count, bad settings throw, and the
 // per-curve fits recover known curves and report (not throw) curves they cannot fit.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Theorem 1 / Corollary 1 numeric checks (SPEC §2, §8). The closed forms are checked against
+// Theorem 1 / Corollary 1 numeric checks (method.md §2.1, §8.1). The closed forms are checked against
 // hand-derived values, the numeric suprema against the closed forms, and the inequalities
 // against a literal re-implementation of φ_δ(x) = |x|^α sat(x/δ) written here.
 #include <gtest/gtest.h>
@@ -18,7 +18,7 @@
 namespace armtune {
 namespace {
 
-// SPEC §2 literally: |x|^α · sat(x/δ).
+// method.md (2.4) literally: |x|^α · sat(x/δ).
 double phi_literal(double x, double a, double d) {
   const double r = x / d;
   const double sat = r > 1.0 ? 1.0 : (r < -1.0 ? -1.0 : r);
@@ -118,7 +118,7 @@ TEST(AnalysisBounds, NumericSupremaAreTightOverRandomAlphaDelta) {
     EXPECT_LE(c.error_numeric, c.error_bound * (1 + 1e-12));
     EXPECT_GE(c.error_numeric, c.error_bound * (1 - 1e-9));
     EXPECT_LE(c.largest_random_quotient, c.lipschitz_bound * (1 + 1e-12));
-    // Where the suprema sit (SPEC §2): |x| = δ from inside, |x| = α/(1+α)·δ.
+    // Where the suprema sit (method.md §2.1): |x| = δ from inside, |x| = α/(1+α)·δ.
     EXPECT_NEAR(std::fabs(c.lipschitz_x), d, 1e-6 * d);
     EXPECT_LE(std::fabs(c.lipschitz_x), d);
     EXPECT_NEAR(std::fabs(c.error_x), a / (1 + a) * d, 1e-4 * d);
@@ -127,7 +127,7 @@ TEST(AnalysisBounds, NumericSupremaAreTightOverRandomAlphaDelta) {
 
 TEST(AnalysisBounds, DerivativeJumpsAtDeltaSoC1FailsThere) {
   // φ' = (1+α)δ^{α−1} just inside δ, αδ^{α−1} just outside: a jump of δ^{α−1}; at 0 both
-  // one-sided derivatives are 0. So the SPEC's "C¹" holds at 0 only.
+  // one-sided derivatives are 0. So "C¹" holds at 0 only (method.md §9.3).
   for (double a : {0.2, 0.6, 0.9}) {
     for (double d : {1e-3, 0.01, 1.0}) {
       const BoundCheck c = check_bounds(a, d);

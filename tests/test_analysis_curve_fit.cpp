@@ -1,4 +1,4 @@
-// Ceres curve fits (SPEC §8): recovery of known parameters, covariance against the ordinary
+// Ceres curve fits (method.md §8.3): recovery of known parameters, covariance against the ordinary
 // least-squares closed form s²(XᵀX)⁻¹, confidence coverage, robust losses, input errors.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Summaries, Mann–Whitney U, Vargha–Delaney A12 and the t quantile (SPEC §8), against hand
+// Summaries, Mann–Whitney U, Vargha–Delaney A12 and the t quantile (method.md §8.5–§8.6), against hand
 // values, published table values and brute-force enumeration written here.
 #include <gtest/gtest.h>
 

@@ -53,7 +53,7 @@ TEST(CliDynamics, JsonHasTheModelAndEqualsTheDynamicsComputedHere) {
   ASSERT_EQ(j["model"]["links"].size(), 6u);
 
   const ArmModel arm = load_arm(kArm);
-  const ArmModel fixture = test::ur3_nominal();  // SPEC §1's UR3 numbers, typed in independently
+  const ArmModel fixture = test::ur3_nominal();  // method.md §1.1's UR3 numbers, typed in independently
   for (std::size_t i = 0; i < 6; ++i) {
     const json& l = j["model"]["links"][i];
     for (const char* key : {"d", "a", "alpha", "theta_offset", "mass", "com", "inertia"})
@@ -100,7 +100,7 @@ TEST(CliDynamics, JsonHasTheModelAndEqualsTheDynamicsComputedHere) {
     EXPECT_NEAR(gj[i], g[i], 1e-12 * (1.0 + std::abs(g[i])));
     EXPECT_NEAR(tj[i], tau[i], 1e-12 * (1.0 + std::abs(tau[i])));
   }
-  // The printed numbers are consistent among themselves: tau = M ddq + c + g (SPEC §1).
+  // The printed numbers are consistent among themselves: tau = M ddq + c + g (method.md §1.5).
   const Eigen::VectorXd sum = Mj * ddqv + cj + gj;
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(tj[i], sum[i], 1e-10 * (1.0 + std::abs(sum[i])));
 }
@@ -182,7 +182,7 @@ void expect_record(const json& rec, const std::string& what) {
     }
   const json& cost = rec["cost"];
   for (const char* k : {"J", "J_ss", "J_tv", "J_os", "J_ts"}) ASSERT_TRUE(cost.contains(k) && cost[k].is_number()) << k;
-  // J = Σ w · term with the weights of the recorded config (SPEC §6).
+  // J = Σ w · term with the weights of the recorded config (method.md (6.1)).
   const json& w = rec["config"]["cost"];
   const double J = w["w_ss"].get<double>() * cost["J_ss"].get<double>() +
                    w["w_tv"].get<double>() * cost["J_tv"].get<double>() +

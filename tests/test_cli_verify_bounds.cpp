@@ -1,5 +1,5 @@
 // `armtune verify-bounds` as a user runs it (issue 6): the built binary (ARMTUNE_CLI) is run with
-// popen; its JSON is checked against the closed forms of SPEC §2 computed here independently and
+// popen; its JSON is checked against the closed forms of method.md §2.1 computed here independently and
 // against hand-computed Corollary 1 intervals; exit codes 0/2/3; --table files; --run on a
 // synthetic run directory whose extreme values are known; nothing written on bad input.
 #include <gtest/gtest.h>
@@ -36,7 +36,7 @@ nlohmann::json cli_json(const std::string& args, int expect_code) {
   }
 }
 
-// SPEC §2 closed forms, written out here.
+// method.md §2.1 closed forms, written out here.
 double L_closed(double a, double d) { return (1 + a) * std::pow(d, a - 1); }
 double E_closed(double a, double d) { return std::pow(a, a) / std::pow(1 + a, 1 + a) * std::pow(d, a); }
 double phi(double x, double a, double d) {

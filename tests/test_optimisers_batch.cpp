@@ -1,4 +1,4 @@
-// BatchEvaluator (SPEC §7 parallel evaluation): results by point index whatever the thread
+// BatchEvaluator (method.md §7.6): results by point index whatever the thread
 // count, worker indices within range, a persistent pool, and exceptions reaching the caller.
 #include <gtest/gtest.h>
 

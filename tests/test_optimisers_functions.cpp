@@ -1,4 +1,4 @@
-// Optimisers on reference problems with known minima (SPEC §7): each optimiser reaches a
+// Optimisers on reference problems with known minima (method.md §7): each optimiser reaches a
 // stated tolerance at a stated budget on 15-D test functions. The thresholds were set after
 // measuring medians with the disabled study at the end of this file (see its comment).
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ using testing::MappedFunction;
 using testing::TestFunction;
 
 constexpr std::size_t kDim = 15;
-constexpr std::size_t kBudget = 1860;  // SPEC §7: N = 60, 30 iterations after the initial one
+constexpr std::size_t kBudget = 1860;  // method.md §7.3: N = 60, 30 iterations after the initial one
 
 // Optimum moved off the box centre (DIRECT samples the centre first, so the textbook functions
 // flatter it): 0.2 of the domain width, i.e. at normalised 0.7 (Rosenbrock 0.6).
@@ -66,7 +66,7 @@ struct Case {
 // Thresholds: about 1.5–3× the median measured over 30 seeds with the study below (numbers in
 // the comments), so a correct implementation passes with margin over 5 seeds and a broken one
 // fails; random search at this budget (30 seeds) gives sphere 40, Rastrigin 151, Rosenbrock
-// 1.1e5, Ackley 19. Swarms on the textbook functions (as SPEC §7's reference: ASPSO Rastrigin
+// 1.1e5, Ackley 19. Swarms on the textbook functions (as method.md §7.3's reference: ASPSO Rastrigin
 // ≈ 32, Rosenbrock ≈ 73, Ackley ≈ 3.6; PSO ≈ 71, 215, 6.0); NLopt on the off-centre variants,
 // since DIRECT samples the box centre first and would solve three of them at evaluation one.
 const Case kCases[] = {

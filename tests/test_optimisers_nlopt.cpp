@@ -1,4 +1,4 @@
-// NLopt adapters (SPEC §7): every algorithm runs on [0,1]^D within the budget, tracks its best
+// NLopt adapters (method.md §7.5): every algorithm runs on [0,1]^D within the budget, tracks its best
 // point itself, is reproducible per seed, and an exception in the objective stops the run at
 // once, keeps the best point so far and propagates unchanged.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Tests of the plant-side loads (SPEC §1: friction, disturbance, impacts) and of the analytic
+// Tests of the plant-side loads (method.md §1.3: friction, disturbance, impacts) and of the analytic
 // plant: closed-form solutions, energy conservation, convergence order, no allocation.
 // This TU only: set_is_malloc_allowed(false) then traps Eigen allocations made in inline code here
 // (it acts through eigen_assert, so only in builds without NDEBUG). The library is compiled

@@ -1,5 +1,5 @@
 // Arm loading: every bad value stops with one message naming file, key and
-// the allowed range; the shipped UR3 file equals the SPEC numbers (tests/arm_fixtures.hpp).
+// the allowed range; the shipped UR3 file equals the method.md §1.1 numbers (tests/arm_fixtures.hpp).
 #include <gtest/gtest.h>
 
 #include <fstream>

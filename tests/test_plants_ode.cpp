@@ -1,4 +1,4 @@
-// The Open Dynamics Engine plant (SPEC §1, plant `ode`) against known answers and against the
+// The Open Dynamics Engine plant (method.md §1.11) against known answers and against the
 // independent joint-space implementation (AnalyticPlant, dynamics.hpp).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -65,7 +65,7 @@ ArmModel pendulum(double mass, double L, double I_c) {
 }
 
 // The scenario of the agreement test: UR3 friction on, a per-joint sinusoidal disturbance scaled
-// to each joint (SPEC §1 prototype amplitudes).
+// to each joint (the amplitudes of method.md §4.5).
 PlantLoads friction_and_disturbance() {
   PlantLoads loads;
   loads.friction = true;

@@ -1,5 +1,5 @@
-// Tests of the two-rate (Slotine–Li) inverse dynamics, tau = M(q) a + C(q,dq) v + G(q) (SPEC §1,
-// §4 τ_eq), against the separately computed mass matrix, Christoffel matrix and gravity, and
+// Tests of the two-rate (Slotine–Li) inverse dynamics, tau = M(q) a + C(q,dq) v + G(q) (method.md §1.6,
+// §3.1 τ_eq), against the separately computed mass matrix, Christoffel matrix and gravity, and
 // against its two special cases (v = dq: classical RNEA; a = 0 without gravity: C·v); and the
 // contract of forward dynamics' LDLᵀ solve that the plant relies on (not positive definite →
 // std::runtime_error, a NaN state → NaN, no throw), and that neither allocates.

@@ -1,4 +1,4 @@
-// The sampled-data closed loop (SPEC §5–6): diverged runs stop early with a finite penalty and no
+// The sampled-data closed loop (method.md §4, §6.4): diverged runs stop early with a finite penalty and no
 // NaN in the record; early termination against a bound is exact (bit-identical when the bound is
 // never reached, truncated with lower bound <= J otherwise); the streaming cost equals the cost of
 // the recorded metrics; seeded sensor noise; the actuation delay shifts the applied torque by

@@ -14,7 +14,7 @@ using namespace ctrl_test;  // NOLINT: the shared test fixtures
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-// Gaussian RBF network of SPEC §4 written here: centres spread evenly per dimension over
+// Gaussian RBF network of method.md §2.3 written here: centres spread evenly per dimension over
 // [lo, hi], width b; weights integrated exactly over one period with s held.
 struct RefRbf {
   int m;
@@ -174,7 +174,7 @@ TEST(ControllerLaw, SuperTwistingTorqueAndVMatchSpec) {
 // ============================================================================ RBF-IITSMC
 
 // Grünwald–Letnikov written here: y_k = T^μ Σ_{j=0..k} w_j u_{k−j}, w_j = Γ(j+μ)/(Γ(μ) j!)
-// (the coefficients of (1 − z)^{−μ}), ẏ_k = (y_k − y_{k−1})/T; SPEC §3(b).
+// (the coefficients of (1 − z)^{−μ}), ẏ_k = (y_k − y_{k−1})/T; method.md §2.2.5.
 struct RefGl {
   double mu, T;
   std::vector<VectorXd> u;
@@ -194,7 +194,7 @@ struct RefGl {
 };
 
 // The expected RBF-IITSMC torque at one tick from the fractional value y, its derivative yd and
-// τ_nn (SPEC §3–4); writes the surface.
+// τ_nn (method.md §3.5); writes the surface.
 VectorXd rbf_iitsmc_torque(const ArmModel& nominal, const TestSpec& spec, const TickInput& in,
                            const VectorXd& y, const VectorXd& yd, const VectorXd& tau_nn, VectorXd& s) {
   const NominalTerms nt = nominal_terms(nominal, in.q, in.dq);
@@ -244,7 +244,7 @@ TEST(ControllerLaw, RbfIitsmcWithGrunwaldLetnikovAndZeroWeightsMatchesSpec) {
 
 // The first tick with the Oustaloup filter, in closed form: all section states are zero, so
 // the biproper cascade passes its high-frequency gain K = ω_h^{−μ}: y_0 = K u_0, and
-// ẏ_0 = K (u̇_0 + u_0 Σ_k (ω'_k − ω_k)) with the SPEC §3 Oustaloup zeros ω'_k and poles ω_k.
+// ẏ_0 = K (u̇_0 + u_0 Σ_k (ω'_k − ω_k)) with the method.md (2.11) Oustaloup zeros ω'_k and poles ω_k.
 TEST(ControllerLaw, RbfIitsmcFirstTickWithOustaloupInClosedForm) {
   const ArmModel nominal = test::ur3_nominal();
   TestSpec spec = paper_spec("rbf-iitsmc");

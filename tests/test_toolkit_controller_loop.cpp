@@ -14,7 +14,7 @@ using Eigen::VectorXd;
 // ============================================================================ X = 0 closed loop
 
 // True model = nominal, no friction, no disturbance, RK4 plant: the lumped uncertainty X is 0
-// (SPEC §1), so each sliding-mode law must drive s into its boundary layer and e to 0 (SPEC §4).
+// (method.md (1.10)), so each sliding-mode law must drive s into its boundary layer and e to 0 (method.md (3.4)).
 struct IdealRun {
   RunResult r;
   double t_enter = 0.0;                 // s: from here on |s_i| <= Phi_i on every joint

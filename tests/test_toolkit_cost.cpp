@@ -153,7 +153,7 @@ TEST(Cost, StreamingEqualsPostHocAndLowerBoundIsMonotone) {
 }
 
 TEST(Cost, StreamingEqualsPostHocAtFullSize) {
-  // 20 s at 1e-4 s, six joints, the paper's impact at 5 s (SPEC §5).
+  // 20 s at 1e-4 s, six joints, the paper's impact at 5 s (method.md §4.5).
   std::mt19937 rng(99);
   const double dt = 1e-4;
   const Eigen::Index N = 200000, n = 6;

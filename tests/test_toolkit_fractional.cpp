@@ -1,4 +1,4 @@
-// Fractional integral D^{-mu} (SPEC §3): Oustaloup, refined Oustaloup and Grünwald–Letnikov
+// Fractional integral D^{-mu} (method.md §2.2): Oustaloup, refined Oustaloup and Grünwald–Letnikov
 // against the closed forms D^{-mu}1 = t^mu/Gamma(1+mu), D^{-mu}t = t^(1+mu)/Gamma(2+mu), against
 // each other, against exact discrete identities of the Grünwald–Letnikov sum, and the filters'
 // frequency responses against (j omega)^-mu.

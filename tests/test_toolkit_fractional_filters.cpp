@@ -144,7 +144,7 @@ TEST(FractionalFilters, FrequencyResponseInsideTheBand) {
 }
 
 TEST(FractionalFilters, RealisationIsTheSpecFormula) {
-  // The sections are the SPEC §3 zeros/poles, recomputed here; all poles are stable.
+  // The sections are the method.md §2.2.2–§2.2.3 zeros/poles, recomputed here; all poles are stable.
   const double mu = 0.3, wb = 1e-3, wh = 1e3;
   const int N = 5;
   OustaloupSettings os;

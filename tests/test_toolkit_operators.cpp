@@ -1,5 +1,5 @@
-// Boundary-layer mapping and its bounds (SPEC §2), and the RBF network with its weight law
-// (SPEC §4): hand-computed values, invariants (continuity, oddness, sign), derivative against
+// Boundary-layer mapping and its bounds (method.md §2.1), and the RBF network with its weight law
+// (method.md §2.3): hand-computed values, invariants (continuity, oddness, sign), derivative against
 // central differences, the closed-form bounds against dense numeric sampling, and no heap
 // allocation in the per-tick calls.
 #include <gtest/gtest.h>
@@ -31,7 +31,7 @@ TEST(BoundaryLayer, SatPsiSigValues) {
   EXPECT_NEAR(sig(4.0, 0.5), 2.0, 1e-15);
   EXPECT_NEAR(sig(-0.25, 0.5), -0.5, 1e-15);
   EXPECT_EQ(sig(0.0, 0.5), 0.0);
-  // phi_delta = sign(x)|x|^(1+alpha)/delta inside, psi outside (SPEC §2).
+  // phi_delta = sign(x)|x|^(1+alpha)/delta inside, psi outside (method.md (2.4)).
   EXPECT_NEAR(phi_delta(0.04, 0.5, 0.16), 0.008 / 0.16, 1e-15);
   EXPECT_NEAR(phi_delta(-0.04, 0.5, 0.16), -0.05, 1e-15);
   EXPECT_NEAR(phi_delta(0.25, 0.5, 0.16), 0.5, 1e-15);
@@ -106,7 +106,7 @@ TEST(BoundaryLayer, ClosedFormsOnHandComputedCases) {
   EXPECT_NEAR(a.lo, 0.0625, 1e-15);
   EXPECT_NEAR(a.hi, 0.27, 1e-14);
   EXPECT_TRUE(a.feasible);
-  // The SPEC §4 prototype alpha = 0.6, delta = 0.01 is the boundary of its own interval.
+  // The hand-set (method.md §3.6) alpha = 0.6, delta = 0.01 is the boundary of its own interval.
   const double alpha = 0.6, delta = 0.01;
   const DeltaInterval own =
       corollary_interval(alpha, error_bound(alpha, delta), lipschitz_bound(alpha, delta));
@@ -154,7 +154,7 @@ TEST(BoundaryLayer, BoundsAreTightNumerically) {
     EXPECT_GT(worst_err, E * (1 - 1e-6));
     EXPECT_LE(worst_lip, L * (1 + 1e-9));
     EXPECT_GT(worst_lip, L * (1 - 1e-3));
-    // The error peaks at |x| = delta alpha / (1 + alpha) (SPEC §2).
+    // The error peaks at |x| = delta alpha / (1 + alpha) (method.md (2.7)).
     const double xs = delta * alpha / (1 + alpha);
     EXPECT_NEAR(std::abs(phi_delta(xs, alpha, delta) - psi(xs, alpha)), E, 1e-14);
   }
@@ -234,7 +234,7 @@ TEST(RbfNetwork, HandBuiltTwoNodeOutput) {
 }
 
 TEST(RbfNetwork, CentresSpreadEvenlyPerDimension) {
-  RbfSettings s;  // m = 7 on [-1.5, 1.5], b = 1 (SPEC §4 defaults)
+  RbfSettings s;  // m = 7 on [-1.5, 1.5], b = 1 (method.md §2.3 defaults)
   s.gamma = Eigen::VectorXd::Constant(6, 50.0);
   RbfNetwork net(s, 6, 1e-4);
   ASSERT_EQ(net.nodes(), 7);

@@ -1,5 +1,5 @@
 // Sample summaries, Mann–Whitney U, Vargha–Delaney A12, normal and Student t distribution
-// functions (SPEC §8). See statistics.hpp.
+// functions (method.md §8.3, §8.5–§8.6). See statistics.hpp.
 #include "armtune/analysis/statistics.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Tables of the optimiser study and the cost-weight sweep (SPEC §8). See study_summary.hpp.
+// Tables of the optimiser study and the cost-weight sweep (method.md §8.4–§8.6). See study_summary.hpp.
 #include "armtune/analysis/study_summary.hpp"
 
 #include <algorithm>
@@ -275,7 +275,7 @@ std::string weight_sweep_markdown(const std::vector<WeightRow>& rows, const std:
   }
   s += "\nΔ: change relative to the baseline (first row). MAE: joint-1 steady-state mean absolute error of the "
        "best parameters re-simulated; chattering: the largest over the joints of the steady-state peak-to-peak "
-       "of τ minus its moving average (SPEC §5). Per-joint values are in weights.csv. Costs of different cases "
+       "of τ minus its moving average (docs/method.md §5.3). Per-joint values in weights.csv. Costs of different cases "
        "are not comparable (the weights differ).\n";
   return s;
 }

@@ -1,4 +1,4 @@
-// The analytic plant (SPEC §1): forward dynamics of the true arm under tau − F(dq) − tau_d(t),
+// The analytic plant (method.md §1.10): forward dynamics of the true arm under tau − F(dq) − tau_d(t),
 // integrated with fixed-step Bogacki–Shampine (ode3) or classical RK4.
 #include "armtune/plants/analytic_plant.hpp"
 

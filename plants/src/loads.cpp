@@ -1,4 +1,4 @@
-// Plant-side joint loads (SPEC §1): friction F(dq) and the disturbance tau_d(t), both per joint.
+// Plant-side joint loads (method.md §1.3): friction F(dq) and the disturbance tau_d(t), both per joint.
 #include <cmath>
 #include <stdexcept>
 #include <string>

@@ -1,4 +1,4 @@
-// SPEC §2: element-wise mappings and the closed forms of Theorem 1 / Corollary 1.
+// method.md §2.1: element-wise mappings and the closed forms of Theorem 1 / Corollary 1.
 #include "armtune/toolkit/boundary_layer.hpp"
 
 #include <stdexcept>

@@ -14,7 +14,7 @@ namespace {
 
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
-// The nominal-model part shared by the sliding-mode laws (SPEC §4 τ_eq + τ_sw):
+// The nominal-model part shared by the sliding-mode laws (method.md §3.1, (3.3)):
 //   tau = M0(q) a + C0(q,dq) dq_r + G0(q),  dq_r = dq − s,  a = q̈_r − (reaching terms),
 // in one two-rate Newton–Euler pass (one forward kinematics, no CRBA, no C matrix).
 class NominalModel {
@@ -101,7 +101,7 @@ class Itsmc final : public Controller {
   Eigen::VectorXd e_, ed_, s_, a_, z_, psi_, v_;
 };
 
-// The proposed RBF-IITSMC (SPEC §3–4): s = e' + kp e + ki D^{−μ}φ_δ(e),
+// The proposed RBF-IITSMC (method.md §3.5): s = e' + kp e + ki D^{−μ}φ_δ(e),
 // tau = M0 ddq_r + C0 dq_r + G0 − M0 (K s + η ⊙ sat(s/Φ)) − Ŵᵀh(s).
 class RbfIitsmc final : public Controller {
  public:

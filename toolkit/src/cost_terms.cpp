@@ -1,4 +1,4 @@
-// The composite cost, post-hoc and streaming (SPEC §6); definitions in cost_terms.hpp and
+// The composite cost, post-hoc and streaming (method.md §6.1–§6.2); definitions in cost_terms.hpp and
 // metrics.hpp. The streaming code is written on its own (not by calling compute_metrics) so that
 // the test comparing the two checks one against an independent implementation.
 #include "armtune/toolkit/cost_terms.hpp"

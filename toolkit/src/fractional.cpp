@@ -1,4 +1,4 @@
-// SPEC §3: numerics of the Riemann–Liouville fractional integral D^{-mu}.
+// method.md §2.2: numerics of the Riemann–Liouville fractional integral D^{-mu}.
 #include "armtune/toolkit/fractional.hpp"
 
 #include <cmath>
@@ -26,7 +26,7 @@ void check_band(double omega_b, double omega_h, int order, const char* prefix) {
     throw std::invalid_argument(p + "order must be in [0, 100], got " + std::to_string(order));
 }
 
-// The 2N+1 Oustaloup sections (s + w'_k)/(s + w_k) for s^r over [omega_b, omega_h] (SPEC §3).
+// The 2N+1 Oustaloup sections (s + w'_k)/(s + w_k) for s^r over [omega_b, omega_h] (method.md §2.2.2).
 void append_oustaloup_sections(double r, double omega_b, double omega_h, int order,
                                std::vector<FirstOrderSection>& out) {
   const double ratio = omega_h / omega_b;
@@ -50,7 +50,7 @@ std::vector<FirstOrderSection> oustaloup_sections(const OustaloupSettings& s) {
   return sections;
 }
 
-// K = omega_h^r, r = -mu (SPEC §3).
+// K = omega_h^r, r = -mu (method.md (2.11)).
 double oustaloup_gain(const OustaloupSettings& s) {
   check_oustaloup(s);
   return std::pow(s.omega_h, -s.mu);
@@ -147,7 +147,7 @@ void SectionCascadeIntegral::reset() {
 
 void SectionCascadeIntegral::step(const Eigen::Ref<const Eigen::VectorXd>& u,
                                   const Eigen::Ref<const Eigen::VectorXd>& du) {
-  // Raw loops over the (independent) channels of each section: the per-tick cost of SPEC §3's
+  // Raw loops over the (independent) channels of each section: the per-tick cost of method.md §2.2.4's
   // cascade, without the dynamic-size Eigen column expressions' overhead (n = 6 is short).
   const Eigen::Index n = signal_.size();
   double* sig = signal_.data();

@@ -1,4 +1,4 @@
-// Post-hoc closed-loop metrics (SPEC §5); conventions and definitions in metrics.hpp.
+// Post-hoc closed-loop metrics (method.md §5); conventions and definitions in metrics.hpp.
 #include "armtune/toolkit/metrics.hpp"
 
 #include <algorithm>
@@ -87,7 +87,7 @@ class CompensatedSum {
 };
 
 // Peak-to-peak of τ − MA(τ) over the samples where mask is set and the whole centred window
-// k ± half lies inside the run (SPEC §5 chattering amplitude). Why not a truncated window at the
+// k ± half lies inside the run (method.md §5.3, chattering amplitude). Why not a truncated window at the
 // ends: a one-sided mean lags a sloped torque by about slope·window/4, and a shrunk symmetric one
 // averages too few samples to remove a fast oscillation (3 samples of an alternating ±a leave
 // ±4a/3); either would report an artefact of the last few milliseconds as chattering.

@@ -1,4 +1,4 @@
-// SPEC §4: Gaussian RBF network and its sigma-modified weight law.
+// method.md §2.3: Gaussian RBF network and its sigma-modified weight law.
 #include "armtune/toolkit/rbf_network.hpp"
 
 #include <cmath>
@@ -117,7 +117,7 @@ void RbfNetwork::compute_hidden(const Eigen::Ref<const Eigen::VectorXd>& s) {
 }
 
 void RbfNetwork::apply_law(const Eigen::Ref<const Eigen::VectorXd>& s) {
-  // ŵ_j ← e^{−γ_j σ T} ŵ_j + drive_j s_j h (SPEC §4, exact under the held h and s)
+  // ŵ_j ← e^{−γ_j σ T} ŵ_j + drive_j s_j h (method.md (2.23), exact under the held h and s)
   const Eigen::Index m = hidden_.size();
   const double* h = hidden_.data();
   for (Eigen::Index j = 0; j < weights_.cols(); ++j) {

@@ -1,4 +1,4 @@
-// Numeric checks of Theorem 1 and Corollary 1 (SPEC §2, §8 "Bound checks").
+// Numeric checks of Theorem 1 and Corollary 1 (method.md §2.1, §8.1).
 //
 // The closed forms come from the toolkit (armtune/toolkit/boundary_layer.hpp: lipschitz_bound,
 // error_bound, corollary_interval → DeltaInterval). The mappings φ_δ(x) = |x|^α sat(x/δ) and
@@ -9,7 +9,7 @@
 // Both are suprema that are attained (L only as a limit of pairs x, y → ±δ from inside the
 // layer), so a numeric search must find them to within 1e-9 relative and never above them.
 //
-// Note on C¹ (SPEC §2 says φ_δ is C¹): φ_δ' jumps at |x| = δ from (1+α)δ^{α−1} (inside) to
+// Note on C¹ (method.md §9.3): φ_δ' jumps at |x| = δ from (1+α)δ^{α−1} (inside) to
 // αδ^{α−1} (outside), a jump of δ^{α−1}; φ_δ is C¹ at 0 only. The `c1` check reports the
 // measured derivative continuity at ±δ as it is (false) and is not part of Theorem 1's verdict.
 #pragma once
@@ -24,9 +24,9 @@
 
 namespace armtune {
 
-// φ_δ(x) (SPEC §2). alpha in (0,1), delta > 0 (not validated here: hot-path helper).
+// φ_δ(x) (method.md (2.4)). alpha in (0,1), delta > 0 (not validated here: hot-path helper).
 double bl_phi(double x, double alpha, double delta);
-// ψ(x) = |x|^α sign(x) (SPEC §2).
+// ψ(x) = |x|^α sign(x) (method.md (2.3)).
 double bl_psi(double x, double alpha);
 // φ_δ(y) − φ_δ(x) without cancellation: φ_δ is increasing and piecewise a power of |x|, so the
 // difference is split at −δ, 0, δ and each same-sign piece is computed as
@@ -51,7 +51,7 @@ struct BoundCheckSettings {
 struct BoundCheck {
   double alpha = 0.0;  // α
   double delta = 0.0;  // δ, units of x
-  // Closed forms (SPEC §2, from the toolkit).
+  // Closed forms (method.md (2.6)–(2.7), from the toolkit).
   double lipschitz_bound = 0.0;  // L(α,δ)
   double error_bound = 0.0;      // E(α,δ)
   // Numeric suprema found by dense sampling + refinement.
@@ -75,11 +75,11 @@ struct BoundCheck {
 // and range) unless 0 < alpha < 1 and delta > 0, both finite, or if a setting is out of range.
 BoundCheck check_bounds(double alpha, double delta, const BoundCheckSettings& settings = {});
 
-// Corollary 1 (SPEC §2): the toolkit's corollary_interval(alpha, eps_max, lip_max) gives
+// Corollary 1 (method.md (2.8)): the toolkit's corollary_interval(alpha, eps_max, lip_max) gives
 // [lo, hi] and feasibility; this says whether a given δ lies in it (false when infeasible).
 bool delta_in_interval(const DeltaInterval& interval, double delta);
 
-// One row of the table over α and δ (SPEC §8).
+// One row of the table over α and δ (method.md §8.1).
 struct BoundTableRow {
   double alpha = 0.0;
   double delta = 0.0;
@@ -98,7 +98,7 @@ std::string bound_table_csv(const std::vector<BoundTableRow>& rows);
 // A GitHub-flavoured markdown table (relative gaps 1 − numeric/bound in scientific notation).
 std::string bound_table_markdown(const std::vector<BoundTableRow>& rows);
 
-// The same check along a recorded error signal (SPEC §8), e.g. one joint's e(t_k), rad.
+// The same check along a recorded error signal (method.md §8.1), e.g. one joint's e(t_k), rad.
 struct SignalBoundCheckSettings {
   // Difference quotients are taken between every pair (k, j), 0 < j − k ≤ window, whose
   // samples differ (consecutive pairs are window = 1). Pairs further apart have quotients

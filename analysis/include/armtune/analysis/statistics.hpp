@@ -1,4 +1,4 @@
-// Statistics of the optimiser study (SPEC §8 "Optimiser study") and the distribution
+// Statistics of the optimiser study (method.md §8.5–§8.6) and the distribution
 // functions the curve fits need (Student t quantiles for confidence bands).
 #pragma once
 

@@ -1,4 +1,4 @@
-// The tables of the optimiser study and of the cost-weight sweep (SPEC §8): per-optimiser
+// The tables of the optimiser study and of the cost-weight sweep (method.md §8.4–§8.5): per-optimiser
 // summaries of the best costs with rank tests against a reference optimiser (the paper's
 // Table 4), per-case MAE / chattering of re-tuned parameters (Table 5), the median-and-IQR
 // bands of convergence curves (Fig. 14), and the seeds of the runs.

@@ -1,4 +1,4 @@
-// The `analytic` plant of SPEC §1: the joint-space model of the TRUE arm,
+// The `analytic` plant of method.md §1.10: the joint-space model of the TRUE arm,
 //   M(q) ddq + C(q,dq) dq + G(q) = tau − F(dq) − tau_d(t),
 // integrated with a fixed-step explicit Runge–Kutta method (Bogacki–Shampine ode3 without
 // error control, as MATLAB's ode3, or classical RK4). Each stage evaluates the loads at the

@@ -104,7 +104,7 @@ const Eigen::VectorXd& coriolis_times(const ArmModel& model, ArmData& data, cons
 // with C the Christoffel matrix of coriolis_matrix (so C(q,dq) v is coriolis_times' product).
 // With v = dq it is inverse_dynamics(q, dq, a); with a = 0 and zero gravity it is
 // coriolis_times(q, dq, v). Used by the sliding-mode laws for τ_eq = M0 q̈_r + C0 q̇_r + G0
-// (SPEC §4). q rad (n), dq rad/s (n), v rad/s (n), a rad/s² (n). -> data.tau
+// (method.md §3.1). q rad (n), dq rad/s (n), v rad/s (n), a rad/s² (n). -> data.tau
 const Eigen::VectorXd& inverse_dynamics_two_rate(const ArmModel& model, ArmData& data,
                                                  const Eigen::Ref<const Eigen::VectorXd>& q,
                                                  const Eigen::Ref<const Eigen::VectorXd>& dq,

@@ -1,4 +1,4 @@
-// Plants behind one interface (SPEC §1): advance (q, dq) over one control period under a held
+// Plants behind one interface (method.md §1.10–§1.11): advance (q, dq) over one control period under a held
 // torque. Friction and the scenario's disturbance are added inside, so that the plant obeys
 //   M(q) ddq + C(q,dq) dq + G(q) + F(dq) + tau_d(t) = tau.
 #pragma once
@@ -13,7 +13,7 @@
 
 namespace armtune {
 
-// A step impact (SPEC §1): from `time` on, `amplitude` (N·m, n) is added to tau_d; with
+// A step impact (method.md (1.8)): from `time` on, `amplitude` (N·m, n) is added to tau_d; with
 // duration > 0 only over [time, time + duration).
 struct Impact {
   double time = 0.0;          // s

@@ -1,4 +1,4 @@
-// The sampled-data closed loop of SPEC §5: at each control tick t_k = k T_c read q, dq (with the
+// The sampled-data closed loop of method.md §4.1: at each control tick t_k = k T_c read q, dq (with the
 // optional sensor noise), compute tau (the controller integrates its own states over T_c),
 // apply the optional delay and saturation, hold tau while the plant advances T_c.
 // Each tick k is a sample held over [t_k, t_k + T_c) — the convention of metrics.hpp — and
@@ -20,7 +20,7 @@
 
 namespace armtune {
 
-// SPEC §6: weights, and the infeasibility rule. A run whose cost passes `ceiling`, that
+// method.md §6.1, §6.4: weights, and the infeasibility rule. A run whose cost passes `ceiling`, that
 // diverges, produces non-finite values or leaves its state bounds stops and scores
 //   penalty · (2 − t_stop / T)   (> penalty >= ceiling > any feasible cost),
 // so an earlier failure ranks worse and every failure ranks below every feasible run.
@@ -33,7 +33,7 @@ struct CostSettings {
 struct RunOptions {
   bool record = false;  // keep the signals (metrics, timeseries); off for tuning
   int decimation = 1;   // keep every k-th tick in the decimated trace
-  // Early termination: stop as soon as the cost's lower bound exceeds this (SPEC §6); the
+  // Early termination: stop as soon as the cost's lower bound exceeds this (method.md §6.3); the
   // result is then `truncated` with J = that lower bound (> bound).
   double bound = std::numeric_limits<double>::infinity();
   int bound_check_ticks = 64;  // how often the lower bound is compared (ticks)

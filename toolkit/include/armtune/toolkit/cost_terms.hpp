@@ -1,4 +1,4 @@
-// The composite tuning cost (SPEC §6), post-hoc from metrics and streaming one tick at a time,
+// The composite tuning cost (method.md §6.1–§6.2), post-hoc from metrics and streaming one tick at a time,
 // with the same definitions as compute_metrics (metrics.hpp: sampling convention, impact
 // segments, recovery intervals, settling band, overshoot).
 //
@@ -19,7 +19,7 @@
 
 namespace armtune {
 
-// Weights of the four terms. No defaults here: SPEC §6 keeps them in config. They start as NaN
+// Weights of the four terms. No defaults here: they live in config (method.md §6.1). They start as NaN
 // so that a weight the loader did not set fails validate().
 struct CostWeights {
   double w_ss = std::numeric_limits<double>::quiet_NaN();  // 1/(rad·s)
@@ -66,13 +66,13 @@ class CostAccumulator {
   void reset(const Eigen::Ref<const Eigen::VectorXd>& e0, double t0 = 0.0);
 
   // One tick at time t (s; ticks strictly increasing, spaced by dt): e, rad (n); tau, N·m (n).
-  // Values must be finite (a diverged run is stopped by the caller, SPEC §6). Pass contiguous
+  // Values must be finite (a diverged run is stopped by the caller, method.md §6.4). Pass contiguous
   // vectors: another expression would be copied into a temporary. Throws std::logic_error
   // before reset() and std::invalid_argument on a wrong size.
   void add(double t, const Eigen::Ref<const Eigen::VectorXd>& e,
            const Eigen::Ref<const Eigen::VectorXd>& tau);
 
-  // J_lower(t) (SPEC §6): J_ss and J_tv so far, the overshoot so far and the settling time
+  // J_lower(t) (method.md §6.2): J_ss and J_tv so far, the overshoot so far and the settling time
   // known so far — the end of the last excursion out of the settling band that no later
   // recovery interval can swallow (excursions after the current impact's last excursion out of
   // its recovery band are held back until the next impact or the end). Non-decreasing in t and

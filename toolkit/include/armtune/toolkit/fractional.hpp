@@ -1,4 +1,4 @@
-// Riemann–Liouville fractional integral D^{-mu} (0 < mu < 1) of n channels (SPEC §3):
+// Riemann–Liouville fractional integral D^{-mu} (0 < mu < 1) of n channels (method.md §2.2):
 //   D^{-mu} f(t) = (1/Gamma(mu)) ∫_0^t (t - tau)^(mu-1) f(tau) dtau,
 // with its time derivative d/dt D^{-mu} f (= D^{1-mu} f for f(0) = 0), behind one interface.
 //
@@ -11,7 +11,7 @@
 //     samples() == k + 1, time() == t_k.
 //   The first call after reset() is the sample at t_0 = 0 and does not advance the clock; every
 //   later call advances it by T. Before the first call value() and derivative() are zero.
-//   The controller (SPEC §3, §5) calls step(phi_delta(e(t_k)), phi_delta'(e(t_k)) ⊙ ė(t_k)) at
+//   The controller (method.md §3.5) calls step(phi_delta(e(t_k)), phi_delta'(e(t_k)) ⊙ ė(t_k)) at
 //   each tick t_k, then reads value()/derivative() as D^{-mu}phi_delta(e)(t_k) and its derivative.
 // step() does not allocate (all storage is sized at construction).
 #pragma once
@@ -65,7 +65,7 @@ struct FirstOrderSection {
 };
 
 // How each section sees its input between samples.
-//   zero_order:  held over (t_{k-1}, t_k] at its value at t_k (SPEC §3's formula
+//   zero_order:  held over (t_{k-1}, t_k] at its value at t_k (method.md §2.2.4's formula
 //                x ← e^{-pT} x + (1-e^{-pT})/p·u, "update, then output"); O(T).
 //   first_order: linear between its samples at t_{k-1} and t_k, x ← e^{-pT} x + g0 u_{k-1} + g1 u_k
 //                (exact for a piecewise-linear input); O(T²). The default: measured on
@@ -75,7 +75,7 @@ struct FirstOrderSection {
 enum class InputHold { zero_order, first_order };
 
 // A rational approximation G(s) = gain · ∏_i H_i(s) realised per channel as a cascade of
-// first-order sections (SPEC §3), each discretised exactly under its input hold (above), the
+// first-order sections (method.md §2.2.4), each discretised exactly under its input hold (above), the
 // input of section i+1 being the output of section i at the same sample ("update, then
 // output"), so the cascade is stable for any T > 0 and uses the current sample.
 // The derivative output is exact for the continuous cascade at the current states: with
@@ -123,8 +123,8 @@ class SectionCascadeIntegral : public FractionalIntegral {
   long samples_ = 0;
 };
 
-// Settings of the Oustaloup filter for s^r, r = -mu (SPEC §3). The initial values mirror the
-// config defaults (SPEC §3: [1e-3, 1e3] rad/s, N = 5); mu has none and must be set.
+// Settings of the Oustaloup filter for s^r, r = -mu (method.md §2.2.2). The initial values mirror the
+// config defaults (method.md §2.2.2: [1e-3, 1e3] rad/s, N = 5); mu has none and must be set.
 struct OustaloupSettings {
   double mu = std::numeric_limits<double>::quiet_NaN();  // in (0, 1)
   double omega_b = 1e-3;                                 // rad/s, > 0
@@ -134,7 +134,7 @@ struct OustaloupSettings {
 };
 
 // Oustaloup: G(s) = omega_h^r ∏_{k=-N..N} (s + w'_k)/(s + w_k), r = -mu,
-// w'_k = omega_b (omega_h/omega_b)^((k+N+(1-r)/2)/(2N+1)), w_k likewise with (1+r)/2 (SPEC §3).
+// w'_k = omega_b (omega_h/omega_b)^((k+N+(1-r)/2)/(2N+1)), w_k likewise with (1+r)/2 (method.md (2.11)).
 // Biproper (high-frequency gain omega_h^-mu), 2N+1 biproper sections.
 class OustaloupIntegral final : public SectionCascadeIntegral {
  public:
@@ -144,7 +144,7 @@ class OustaloupIntegral final : public SectionCascadeIntegral {
 };
 
 // Settings of Xue's refined (modified) Oustaloup filter. Initial values mirror the config
-// defaults (SPEC §3: b = 10, d = 9); mu must be set.
+// defaults (method.md §2.2.3: b = 10, d = 9); mu must be set.
 struct RefinedOustaloupSettings {
   double mu = std::numeric_limits<double>::quiet_NaN();  // in (0, 1)
   double omega_b = 1e-3;                                 // rad/s, > 0
@@ -182,7 +182,7 @@ struct GrunwaldLetnikovSettings {
   long max_samples = 0;                                  // full memory only: buffer capacity (>= 1), e.g. horizon/T + 1
 };
 
-// Grünwald–Letnikov (SPEC §3(b), the reference method):
+// Grünwald–Letnikov (method.md §2.2.5, the reference method):
 //   D^{-mu} f(t_k) ≈ T^mu Σ_{j=0}^{min(k, L)} w_j f(t_{k-j}),  w_0 = 1, w_j = w_{j-1}(1 - (1-mu)/j)
 // (the coefficients of (1 - z)^{-mu}; all positive). Full memory: L = k, O(k n) per step, the
 // ring buffer holds max_samples samples; past that the oldest samples are dropped (it continues

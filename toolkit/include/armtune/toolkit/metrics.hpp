@@ -1,8 +1,8 @@
-// Closed-loop metrics per joint on recorded, uniformly sampled signals (SPEC §5).
+// Closed-loop metrics per joint on recorded, uniformly sampled signals (method.md §5).
 //
 // Sampling convention used by every function here and by CostAccumulator (cost_terms.hpp):
 //   sample k (k = 0 … N−1) is taken at t_k = k·dt and is held over [t_k, t_k + dt) — the
-//   zero-order hold of the sampled-data loop (SPEC §5) — so the run covers [0, T), T = N·dt.
+//   zero-order hold of the sampled-data loop (method.md §4.1) — so the run covers [0, T), T = N·dt.
 // Two kinds of window membership follow from it:
 //   * integrals (mae_ss, mae_ss_excl and J_ss) weight sample k by the length of its hold interval
 //     inside the window (the rectangle rule with the tick period, exact for the held signal, so
@@ -21,8 +21,8 @@ namespace armtune {
 // ε of the pointwise window membership above, as a fraction of dt.
 inline constexpr double kSampleTimeTolerance = 1e-6;
 
-// Metric settings (SPEC §5). The initialisers mirror the documented defaults of the config
-// (SPEC §5: t_ss = 2 s, chattering window 20 ms, recovery window 0.5 s, band 2 % of |e(0)|);
+// Metric settings (method.md §5.1). The initialisers mirror the documented defaults of the config
+// (method.md §5.1: t_ss = 2 s, chattering window 20 ms, recovery window 0.5 s, band 2 % of |e(0)|);
 // the config loader fills every field. All times are s from the start of the run.
 struct MetricsSettings {
   double t_ss = 2.0;                  // s, start of the steady-state window [t_ss, T), >= 0
@@ -40,7 +40,7 @@ struct MetricsSettings {
   void validate() const;
 };
 
-// Per-joint metrics (SPEC §5). Units: e in rad, τ in N·m, times in s.
+// Per-joint metrics (method.md §5.2–§5.5). Units: e in rad, τ in N·m, times in s.
 struct JointMetrics {
   double mae_ss = 0.0;          // rad, (1/(T − t_ss)) ∫_{t_ss}^{T} |e| dt (held signal); 0 if T <= t_ss
   double mae_ss_excl = 0.0;     // rad, the same mean over [t_ss, T) minus ∪_i [t_i, t_i +
@@ -57,7 +57,7 @@ struct JointMetrics {
                                 // sloped τ and a shrunk one does not remove a fast oscillation,
                                 // both would show as chattering. The exclusion starts half a
                                 // window before an impact, where the centred mean sees the step.
-  double torque_tv = 0.0;       // N·m, Σ_{k>=1} |τ(k) − τ(k−1)| (SPEC §6 J_tv term)
+  double torque_tv = 0.0;       // N·m, Σ_{k>=1} |τ(k) − τ(k−1)| (method.md §6.1, the J_tv term)
   double max_abs_tau = 0.0;     // N·m, max |τ| over all samples
   double max_tau_ratio = 0.0;   // max |τ| / effort limit (> 1: the command exceeds the limit); 0 without limits
   double saturated_time = 0.0;  // s, dt · #{k : |τ(k)| >= limit·(1 − 1e-9)}; 0 without limits
@@ -69,7 +69,7 @@ struct JointMetrics {
   double overshoot = 0.0;       // fraction of |e(0)|, see below
 };
 
-// Definitions where SPEC §5 is silent (ours):
+// Definitions where the paper is silent (ours; method.md §5.4–§5.5):
 //   Segment of impact i: the samples in [t_i, t_{i+1}) (the last one up to T). Impacts at or after
 //   T are ignored.
 //   Recovery band of impact i: b_i = recovery_band_factor · max(max |e| over the samples in
@@ -95,7 +95,7 @@ using SampleMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen
 // A non-owning view of a recorded run; the memory must outlive the view.
 struct SignalView {
   double dt;                                        // s, sample period (> 0); start t0 = 0
-  Eigen::Map<const SampleMatrix> e;                 // rad, samples × n, e = q − q_d (SPEC §3)
+  Eigen::Map<const SampleMatrix> e;                 // rad, samples × n, e = q − q_d (method.md (3.1))
   Eigen::Map<const SampleMatrix> tau;               // N·m, samples × n, applied torque
   Eigen::Map<const Eigen::VectorXd> effort_limits;  // N·m, n (> 0, +inf allowed) or empty
 

@@ -1,4 +1,4 @@
-// The one cost interface every optimiser uses (SPEC §6–7). An objective is defined on the
+// The one cost interface every optimiser uses (method.md §6.3, §7.1). An objective is defined on the
 // normalised box [0,1]^D; the mapping to physical parameters lives with the objective
 // (toolkit/parameter_space.hpp), never in an optimiser.
 #pragma once
@@ -12,7 +12,7 @@ namespace armtune {
 struct Evaluation {
   // The cost. When `truncated` is true the run stopped early because its partial cost already
   // exceeded the bound passed in: then `value` is a lower bound of the true cost and > bound,
-  // so a caller that only compares against the bound can never be misled (SPEC §6).
+  // so a caller that only compares against the bound can never be misled (method.md §6.3).
   double value = std::numeric_limits<double>::infinity();
   bool truncated = false;
 };

@@ -1,4 +1,4 @@
-// The tuned parameter space (SPEC §6): which controller parameters an optimiser moves, their
+// The tuned parameter space (method.md §6.5): which controller parameters an optimiser moves, their
 // bounds and scales, and the fixed values of the rest. The one place where the normalised box
 // [0,1]^D of the optimisers maps to physical values:
 //   linear: p = lo + x (hi − lo);   log: p = lo · (hi/lo)^x.

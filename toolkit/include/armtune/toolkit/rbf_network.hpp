@@ -1,4 +1,4 @@
-// Gaussian RBF network that compensates the lumped uncertainty (SPEC §4):
+// Gaussian RBF network that compensates the lumped uncertainty (method.md §2.3):
 //   h_i(s) = exp(-‖s - c_i‖² / (2 b_i²)), i = 1..m;  output Ŵᵀ h(s) (n);  Ŵ ∈ R^{m×n};
 //   weight law with sigma-modification, per joint column j:  ŵ̇_j = γ_j (h(s) s_j − σ ŵ_j).
 // The controller applies tau_nn = −Ŵᵀh(s).

@@ -1,6 +1,6 @@
-// Reference trajectories (SPEC §5): per joint a constant offset plus a sum of sines,
+// Reference trajectories (method.md §4.4): per joint a constant offset plus a sum of sines,
 //   q_d,i(t) = offset_i + Σ_k A_ik sin(ω_ik t + φ_ik),
-// with exact first and second derivatives (q_d is C^∞, as the surfaces of SPEC §3 need).
+// with exact first and second derivatives (q_d is C^∞, as the surfaces of method.md §3 need).
 #pragma once
 
 #include <vector>

@@ -1,4 +1,4 @@
-// A closed-loop scenario (SPEC §5): horizon, rates, reference, initial error, plant-side loads
+// A closed-loop scenario (method.md §4.5): horizon, rates, reference, initial error, plant-side loads
 // (friction, disturbance, impacts), the model perturbation and the practical effects.
 #pragma once
 
@@ -10,7 +10,7 @@
 
 namespace armtune {
 
-// Each effect is off by default (SPEC §5); the config switches them on.
+// Each effect is off by default (method.md §4.2); the config switches them on.
 struct PracticalEffects {
   bool saturation = false;    // clip the commanded torque at the arm's effort limits
   double noise_q_std = 0.0;   // rad, Gaussian noise on measured q (seeded)

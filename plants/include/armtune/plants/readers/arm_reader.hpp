@@ -1,4 +1,4 @@
-// Loading an arm description (configs/arms/*.toml) with full validation (SPEC §1).
+// Loading an arm description (configs/arms/*.toml) with full validation (method.md §1.1).
 #pragma once
 
 #include <string>
