@@ -7,6 +7,10 @@
 
 namespace armtune {
 
+std::string stop_reason::ceiling(double ceiling) {
+  return "cost passed the feasibility ceiling " + std::to_string(ceiling);
+}
+
 const char* run_status_to_string(RunStatus status) {
   static constexpr EnumName<RunStatus> kNames[] = {
       {RunStatus::ok, "ok"}, {RunStatus::diverged, "diverged"}, {RunStatus::truncated, "truncated"}};
@@ -120,7 +124,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     e_ = q - q_d_;
     if (!tau_.allFinite()) {
       r.status = RunStatus::diverged;
-      r.reason = "the controller produced a non-finite torque";
+      r.reason = stop_reason::kNonFiniteTorque;
       break;
     }
     accumulator_.add(t, e_, tau_);
@@ -144,13 +148,13 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
       const double lower = accumulator_.lower_bound().J;
       if (lower > cost_.ceiling) {
         r.status = RunStatus::diverged;
-        r.reason = "cost passed the feasibility ceiling " + std::to_string(cost_.ceiling);
+        r.reason = stop_reason::ceiling(cost_.ceiling);
         ++k;
         break;
       }
       if (lower > options.bound) {
         r.status = RunStatus::truncated;
-        r.reason = "cost lower bound passed the given bound";
+        r.reason = stop_reason::kBound;
         ++k;
         break;
       }
@@ -160,7 +164,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     const Eigen::VectorXd& dqn = plant_->dq();
     if (!qn.allFinite() || !dqn.allFinite()) {
       r.status = RunStatus::diverged;
-      r.reason = "the plant state became non-finite";
+      r.reason = stop_reason::kNonFiniteState;
       ++k;
       break;
     }
@@ -176,7 +180,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     r.J = r.cost.J;
     if (!(r.J <= cost_.ceiling)) {
       r.status = RunStatus::diverged;
-      r.reason = "cost passed the feasibility ceiling " + std::to_string(cost_.ceiling);
+      r.reason = stop_reason::ceiling(cost_.ceiling);
     }
   } else {
     r.cost = accumulator_.lower_bound();

@@ -24,8 +24,6 @@ std::string joint_reason(const char* what, int i, double value, double limit) {
   return os.str();
 }
 
-std::string ceiling_reason(double ceiling) { return "cost passed the feasibility ceiling " + std::to_string(ceiling); }
-
 }  // namespace
 
 struct LaneBatch::Impl {
@@ -145,19 +143,19 @@ RunResult LaneBatch::Impl::result_of(const StopRecord& s) const {
   switch (s.kind) {
     case kNonFiniteTorque:
       r.status = RunStatus::diverged;
-      r.reason = "the controller produced a non-finite torque";
+      r.reason = stop_reason::kNonFiniteTorque;
       break;
     case kCeiling:
       r.status = RunStatus::diverged;
-      r.reason = ceiling_reason(loop.ceiling);
+      r.reason = stop_reason::ceiling(loop.ceiling);
       break;
     case kBound:
       r.status = RunStatus::truncated;
-      r.reason = "cost lower bound passed the given bound";
+      r.reason = stop_reason::kBound;
       break;
     case kNonFiniteState:
       r.status = RunStatus::diverged;
-      r.reason = "the plant state became non-finite";
+      r.reason = stop_reason::kNonFiniteState;
       break;
     case kStateBound:
       r.status = RunStatus::diverged;
@@ -167,7 +165,7 @@ RunResult LaneBatch::Impl::result_of(const StopRecord& s) const {
       r.J = r.cost.J;
       if (!(r.J <= loop.ceiling)) {
         r.status = RunStatus::diverged;
-        r.reason = ceiling_reason(loop.ceiling);
+        r.reason = stop_reason::ceiling(loop.ceiling);
       }
   }
   const double T = static_cast<double>(loop.ticks) * loop.period;

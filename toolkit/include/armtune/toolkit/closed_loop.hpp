@@ -59,6 +59,16 @@ enum class RunStatus { ok, diverged, truncated };
 // "ok" | "diverged" | "truncated" (as written in records and tables).
 const char* run_status_to_string(RunStatus status);
 
+// Why a run stopped early (RunResult::reason), shared by the scalar loop and the lane kernel so
+// that both paths report the same words for the same stop (method.md §6.3–§6.4).
+namespace stop_reason {
+inline constexpr const char* kNonFiniteTorque = "the controller produced a non-finite torque";
+inline constexpr const char* kBound = "cost lower bound passed the given bound";
+inline constexpr const char* kNonFiniteState = "the plant state became non-finite";
+// "cost passed the feasibility ceiling <ceiling>"
+std::string ceiling(double ceiling);
+}  // namespace stop_reason
+
 struct RunResult {
   RunStatus status = RunStatus::ok;
   std::string reason;   // why a run stopped early
