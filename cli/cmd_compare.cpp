@@ -11,11 +11,12 @@
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
 #include "flag_values.hpp"
-#include "output_folder.hpp"
-#include "study_common.hpp"
+#include "limits.hpp"
 #include "load.hpp"
+#include "output_folder.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
+#include "study_common.hpp"
 
 namespace armtune::cli {
 
@@ -95,6 +96,9 @@ int run_compare(const CompareOptions& o) {
     res.push_back({s, load_config(a).x, {}, 0.0});
   }
   const int n = res.front().x.nominal.dof();
+  check_threads(res.front().x, o.threads, "--threads");
+  const std::size_t threads = resolve_threads(static_cast<std::size_t>(o.threads), res.size());
+  check_recorded_runs(res.front().x, res.size());  // every scheme's trace is kept until the end
   nlohmann::json settings = nlohmann::json::array();
   for (const SchemeResult& s : res)
     settings.push_back({{"config", nlohmann::json::parse(s.x.doc->to_json())},
@@ -103,10 +107,7 @@ int run_compare(const CompareOptions& o) {
   OutputFolder folder =
       OutputFolder::open(o.out, {"compare", settings_fingerprint(settings)}, FolderAccess::exclusive, o.force);
   Unit& files = folder.unit();
-  if (o.threads < 0 || o.threads > static_cast<int>(kMaxThreads))
-    throw ConfigError("--threads = " + std::to_string(o.threads) + ": must be in [0, " + std::to_string(kMaxThreads) +
-                      "] (0 = every core)");
-  ParallelRunner runner(resolve_threads(static_cast<std::size_t>(o.threads), res.size()));
+  ParallelRunner runner(threads);
   Progress all("compare " + std::to_string(res.size()) + " schemes on the " +
                std::string(plant_kind_to_string(res.front().x.plant.kind)) + " plant");
   std::size_t finished = 0;
@@ -181,7 +182,7 @@ void register_compare(Registry& r) {
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
                    "Schemes run in parallel (default 0: every core)");
-  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
+  add_force_option(sub, o->force);
   sub->add_flag("--plots", o->plots, "Write PNG figures: tracking, errors, torques, MAE bars (paper Figs. 5-8)");
   add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);

@@ -2,8 +2,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/lanes/lane_batch.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
 #include "output_folder.hpp"
@@ -19,6 +21,7 @@ namespace {
 struct SimulateOptions {
   ExperimentArgs x;
   std::string out = "out/simulate";
+  long lanes = -1;
   bool plots = false;
   bool force = false;
   long member = -1;  // --member K: member K of [tuning.ensemble] (-1: the config itself)
@@ -36,6 +39,26 @@ const Experiment& chosen_experiment(const Loaded& l, const SimulateOptions& o) {
   return l.ensemble.member(k, l.x);
 }
 
+// J and the cost terms through the lane kernel — the bits a tuning run with lanes computed for
+// the same θ (docs/lanes.md) — on a second thread while the scalar path records the signals.
+struct LaneJ {
+  std::string target = "scalar";
+  int lanes = 1;
+  RunResult result;
+  std::thread thread;
+};
+
+void start_lane_run(const Experiment& x, long lanes, LaneJ& out) {
+  if (lanes == 1 || !lanes::lanes_unsupported(x.plant, x.selected()).empty()) return;
+  lanes::LaneOptions options;
+  options.lanes = static_cast<int>(lanes);
+  auto batch = std::make_shared<lanes::LaneBatch>(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost,
+                                                  x.selected(), options);
+  out.target = batch->target_name();
+  out.lanes = batch->lanes();
+  out.thread = std::thread([&x, batch, &out] { out.result = lanes::run_all(*batch, {x.selected()}).front(); });
+}
+
 int run_simulate(const SimulateOptions& o) {
   const Loaded l = load_config(o.x);
   const Experiment& x = chosen_experiment(l, o);
@@ -46,6 +69,14 @@ int run_simulate(const SimulateOptions& o) {
                                    {"parameters", params_json(x.selected(), x.nominal.dof())}};
   OutputFolder folder = OutputFolder::open(o.out, {"simulate", settings_fingerprint(settings)},
                                            FolderAccess::exclusive, o.force);
+  long lanes = l.tuning ? l.tuning->lanes : 0;
+  if (o.lanes != -1) {
+    TuningConfig t;
+    override_lanes(t, o.lanes);
+    lanes = t.lanes;
+  }
+  LaneJ lane;
+  start_lane_run(x, lanes, lane);
   ClosedLoop loop = x.make_loop();
   RunOptions ro;
   ro.record = true;
@@ -54,7 +85,12 @@ int run_simulate(const SimulateOptions& o) {
   Progress progress("simulate " + law + " on the " + plant + " plant, " +
                     std::to_string(x.scenario.horizon).substr(0, 5) + " s");
   ro.progress = [&](double f) { progress.update(f); };
-  const RunResult r = loop.run(x.selected(), ro);
+  RunResult r = loop.run(x.selected(), ro);
+  if (lane.thread.joinable()) {
+    lane.thread.join();
+    r.J = lane.result.J;
+    r.cost = lane.result.cost;
+  }
   const double wall = progress.elapsed();
   progress.done(run_status_to_string(r.status));
 
@@ -66,6 +102,7 @@ int run_simulate(const SimulateOptions& o) {
   }
   rec["parameters"] = params_json(x.selected(), x.nominal.dof());
   rec.update(result_json(r));
+  rec["simd"] = {{"target", lane.target}, {"lanes", lane.lanes}};
   rec["wall_seconds"] = wall;
   rec["us_per_tick"] = r.ticks > 0 ? 1e6 * wall / static_cast<double>(r.ticks) : 0.0;
   Unit& files = folder.unit();
@@ -100,12 +137,13 @@ void register_simulate(Registry& r) {
   CLI::App* sub = r.app->add_subcommand("simulate", "Run the closed loop of one controller on the configured scenario");
   add_experiment_options(sub, o->x, true);
   sub->add_option("--out", o->out, "Output directory (record.json, timeseries.csv)")->capture_default_str();
+  add_lanes_option(sub, o->lanes);
   sub->add_flag("--plots", o->plots, "Write figures (gnuplot): tracking, errors, torques");
   add_plot_format_option(sub);
   sub->add_option("--member", o->member,
                   "Run member K (0-based) of the config's [tuning.ensemble] instead of the config itself "
                   "(without an ensemble the config is member 0)");
-  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
+  add_force_option(sub, o->force);
   r.add(sub, [o] { return run_simulate(*o); });
 }
 

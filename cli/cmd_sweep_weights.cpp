@@ -1,16 +1,16 @@
-// armtune sweep-weights: re-tune with each cost weight raised and lowered (paper Table 5; SPEC
-// §8 "Cost-weight sensitivity"; issue 5).
+// armtune sweep-weights: re-tune with each cost weight raised and lowered (paper Table 5; method.md
+// §8.4; issue 5).
 #include <cstdio>
-#include <limits>
 #include <memory>
+#include <optional>
 
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/analysis/study_summary.hpp"
 #include "armtune/optimisers/optimizer.hpp"
-#include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
 #include "flag_values.hpp"
+#include "limits.hpp"
 #include "load.hpp"
 #include "study_common.hpp"
 #include "study_plots.hpp"
@@ -31,6 +31,7 @@ struct SweepWeightsOptions {
   std::string out = "out/sweep-weights";
   bool plots = false;
   bool force = false;
+  Distribution dist;
 };
 
 // Position of a canonical weight name in WeightVector.
@@ -46,7 +47,10 @@ WeightVector weights_of(const Experiment& x) {
 }
 
 int run_sweep_weights(const SweepWeightsOptions& o) {
+  Distribution dist = o.dist;
+  validate(dist);
   Loaded l = load_config(o.x);
+  check_threads(l.x, o.threads, "--threads");
   if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune sweep-weights needs a [tuning] table)");
   if (!l.sweep_weights)
     throw ConfigError(o.x.config +
@@ -71,7 +75,6 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   if (l.ensemble.configured()) extra["ensemble"] = ensemble_settings(l.ensemble);
   const nlohmann::json settings = run_settings(l.x, base_t, extra);
   const std::string fp = settings_fingerprint(settings);
-  OutputFolder folder = open_study_folder(o.out, "sweep-weights", settings, o.force);
 
   // The cases: the baseline, then each weight raised and lowered. Each is the config loaded again
   // with that weight set, so its record's config holds the weights it was tuned with.
@@ -87,42 +90,52 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
     }
   }
   std::vector<std::unique_ptr<Loaded>> loads;
-  std::vector<TuneJob> jobs;
   for (const WeightCase& c : cases) {
     ExperimentArgs a = o.x;
     if (!c.weight.empty())
       a.sets.push_back("cost." + c.weight + "=" + format_toml_float(c.weights[weight_index(c.weight)]));
     loads.push_back(std::make_unique<Loaded>(load_config(a)));
-    const Loaded& lc = *loads.back();
-    for (std::size_t r = 1; r <= sw.runs; ++r) {
-      TuneJob j;
-      j.label = c.name + " run " + std::to_string(r) + "/" + std::to_string(sw.runs);
-      j.dir = o.out + "/runs/" + c.name + "/" + std::to_string(r);
-      j.x = &lc.x;
-      j.ensemble = &lc.ensemble;
-      j.tuning = *lc.tuning;
-      override_tuning(j.tuning, sw.optimizer, o.budget, o.threads);
-      j.seed = study_run_seed(sw.seed_base, r);
-      j.command = "sweep-weights";
-      nlohmann::json wj;
-      for (std::size_t i = 0; i < 4; ++i) wj[kWeightNames[i]] = c.weights[i];
-      j.extra = {{"fingerprint", fp},  {"case", c.name},
-                 {"weight", c.weight}, {"factor", c.factor},
-                 {"weights", wj},      {"optimizer", sw.optimizer},
-                 {"run", r},           {"seed_base", sw.seed_base},
-                 {"seed", j.seed}};
-      jobs.push_back(std::move(j));
-    }
   }
-  std::fprintf(stderr, "sweep-weights: %zu cases x %zu runs with %s, budget %zu evaluations each, output %s\n",
-               cases.size(), sw.runs, sw.optimizer.c_str(), base_t.stop.max_evaluations, o.out.c_str());
-  run_jobs(folder, jobs, "sweep-weights");
+  // Job k = (case k / runs, run k % runs + 1), built on demand (TuneJobList).
+  auto run_dir = [&](std::size_t k) {
+    return o.out + "/runs/" + cases[k / sw.runs].name + "/" + std::to_string(k % sw.runs + 1);
+  };
+  auto make_job = [&](std::size_t k) {
+    const WeightCase& c = cases[k / sw.runs];
+    const Loaded& lc = *loads[k / sw.runs];
+    const std::size_t r = k % sw.runs + 1;
+    TuneJob j;
+    j.label = c.name + " run " + std::to_string(r) + "/" + std::to_string(sw.runs);
+    j.dir = run_dir(k);
+    j.x = &lc.x;
+    j.ensemble = &lc.ensemble;
+    j.tuning = *lc.tuning;
+    override_tuning(j.tuning, sw.optimizer, o.budget, o.threads);
+    j.seed = study_run_seed(sw.seed_base, r);
+    j.command = "sweep-weights";
+    nlohmann::json wj;
+    for (std::size_t i = 0; i < 4; ++i) wj[kWeightNames[i]] = c.weights[i];
+    j.extra = {{"fingerprint", fp},  {"case", c.name},
+               {"weight", c.weight}, {"factor", c.factor},
+               {"weights", wj},      {"optimizer", sw.optimizer},
+               {"run", r},           {"seed_base", sw.seed_base},
+               {"seed", j.seed}};
+    return j;
+  };
+  char header[512];
+  std::snprintf(header, sizeof header,
+                "sweep-weights: %zu cases x %zu runs with %s, budget %zu evaluations each, output %s", cases.size(),
+                sw.runs, sw.optimizer.c_str(), base_t.stop.max_evaluations, o.out.c_str());
+  JobListOutcome done = run_job_list(TuneJobList(cases.size() * sw.runs, make_job, "sweep-weights"),
+                                     {o.out, "sweep-weights", settings, header, o.force}, dist);
+  if (done.exit_code) return *done.exit_code;
+  Unit& files = done.folder->unit();
 
   std::size_t k = 0;
   for (WeightCase& c : cases) {
     for (std::size_t r = 1; r <= sw.runs; ++r, ++k) {
-      const FinishedRun f = read_run(jobs[k].dir);
-      if (f.mae_ss.empty()) throw ConfigError(jobs[k].dir + "/record.json: no per-joint metrics of the best run");
+      const FinishedRun f = read_run(run_dir(k));
+      if (f.mae_ss.empty()) throw ConfigError(run_dir(k) + "/record.json: no per-joint metrics of the best run");
       c.runs.push_back({f.best_cost, f.mae_ss, f.chatter_pp});
     }
   }
@@ -134,9 +147,9 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
       " plant; each case re-tuned by " + sw.optimizer + " (" + std::to_string(sw.runs) + " run(s), budget " +
       std::to_string(base_t.stop.max_evaluations) + ", seed_base " + std::to_string(sw.seed_base) +
       "); weights changed by ±" + pct + ". Settings fingerprint " + fp + ".";
-  folder.unit().stage("weights.csv", weight_sweep_csv(rows));
-  folder.unit().stage("weights.md", weight_sweep_markdown(rows, context));
-  folder.unit().commit();
+  files.stage("weights.csv", weight_sweep_csv(rows));
+  files.stage("weights.md", weight_sweep_markdown(rows, context));
+  files.commit();
 
   std::printf("%-12s %10s %10s %12s %12s %14s\n", "case", "w_ss", "w_tv", "best J", "J1 MAE", "max chatter");
   for (const WeightRow& r : rows)
@@ -146,7 +159,7 @@ int run_sweep_weights(const SweepWeightsOptions& o) {
   if (o.plots) {
     const std::string fig = plot_weight_tradeoff(
         o.out, rows, sw.optimizer + ", ±" + pct + ", " + std::to_string(sw.runs) + " run(s) per case");
-    folder.unit().adopt_figures({fig});
+    files.adopt_figures({fig});
     std::printf("figure %s\n", fig.c_str());
   }
   return 0;
@@ -168,13 +181,15 @@ void register_sweep_weights(Registry& r) {
                   "Relative change, in (0, 1) (default: sweep_weights.perturb)");
   add_choice_flag(sub, "--optimizer", o->optimizer, optimizer_names(),
                   "Optimiser that re-tunes each case (default: sweep_weights.optimizer)");
-  add_run_set_flags(sub, o->runs, o->budget, o->seed_base, o->threads, "Seeded runs per case (default: sweep_weights.runs)", "sweep_weights");
+  add_run_set_flags(sub, o->runs, o->budget, o->seed_base, o->threads,
+                    "Seeded runs per case (default: sweep_weights.runs)", "sweep_weights");
   add_plant_option(sub, o->x.plant);
   sub->add_option("--out", o->out, "Output directory (re-running resumes it)")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write tradeoff.png (MAE against chattering per case)");
-  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
+  add_force_option(sub, o->force);
   add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
+  add_distribution_options(sub, o->dist);
   r.add(sub, [o] { return run_sweep_weights(*o); });
 }
 

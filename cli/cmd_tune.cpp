@@ -13,6 +13,7 @@
 #include "flag_values.hpp"
 #include "output_folder.hpp"
 #include "study_common.hpp"
+#include "limits.hpp"
 #include "load.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -29,6 +30,7 @@ struct TuneOptions {
   long seed = -1;
   std::size_t budget = 0;
   long threads = 0;
+  long lanes = -1;
   std::string out = "out/tune";
   bool plots = false;
   bool force = false;
@@ -43,9 +45,11 @@ std::string sets_text(const std::vector<std::string>& sets) {
 
 int run_tune(const TuneOptions& o) {
   Loaded l = load_config(o.x);
+  check_threads(l.x, o.threads, "--threads");
   if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune tune needs a [tuning] table)");
   TuningConfig& t = *l.tuning;
   override_tuning(t, o.optimizer, o.budget, o.threads);
+  override_lanes(t, o.lanes);
   const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : l.x.seed;
   nlohmann::json extra = {{"seed", seed}, {"optimizer", t.optimizer}};
   if (l.ensemble.configured()) extra["ensemble"] = ensemble_settings(l.ensemble);
@@ -116,11 +120,12 @@ void register_tune(Registry& r) {
                    "Evaluation budget (default: tuning.budget; given here it replaces the iteration cap)");
   add_integer_flag(sub, "--threads", o->threads, 0, static_cast<long>(kMaxThreads),
                    "Evaluation threads (default: tuning.threads; 0 = every core)");
+  add_lanes_option(sub, o->lanes);
   add_plant_option(sub, o->x.plant);
   add_law_option(sub, o->x.law);
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");
-  sub->add_flag("--force", o->force, "Replace the results of another run or command in --out");
+  add_force_option(sub, o->force);
   add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
   r.add(sub, [o] { return run_tune(*o); });

@@ -1,4 +1,4 @@
-// armtune verify-bounds: Theorem 1 and Corollary 1 of SPEC §2 checked numerically (SPEC §8
+// armtune verify-bounds: Theorem 1 and Corollary 1 of method.md §2.1 checked numerically (§8.1,
 // "Bound checks", issue 6) — at one (α, δ), over a table of α and δ, or along the error
 // signals of a recorded run.
 //
@@ -7,7 +7,7 @@
 // check is reported first); 2 bad input (α ∉ (0,1), δ ≤ 0, ε̄ or L̄ ≤ 0 or only one of them,
 // unreadable files …), nothing written.
 //
-// C¹: SPEC §2 claims φ_δ is C¹, but φ_δ' jumps at |x| = δ from (1+α)δ^{α−1} to αδ^{α−1}. The
+// C¹: φ_δ was once thought C¹ (method.md §9.3), but φ_δ' jumps at |x| = δ from (1+α)δ^{α−1} to αδ^{α−1}. The
 // analysis reports that measured property (c1 = false) separately from the checks; it never
 // affects the exit code.
 #include <cmath>
@@ -18,6 +18,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -25,10 +26,12 @@
 
 #include "armtune/analysis/bounds.hpp"
 #include "armtune/config/config.hpp"
+#include "armtune/config/format.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
-#include "armtune/config/format.hpp"
 #include "flag_values.hpp"
+#include "output_folder.hpp"
+#include "study_common.hpp"
 
 namespace armtune::cli {
 
@@ -42,13 +45,14 @@ struct VerifyOptions {
   CLI::Option *alpha_opt = nullptr, *delta_opt = nullptr, *eps_opt = nullptr, *lip_opt = nullptr;
   bool json = false;
   bool table = false;
+  bool force = false;
   std::string alphas, deltas, config, out;
   std::string run;
   int window = 8;
 };
 
 const char* kC1Note =
-    "SPEC §2 says phi_delta is C1; it is not at |x| = delta: the slope jumps from (1+alpha) "
+    "docs/method.md §2.1: phi_delta is not C1 at |x| = delta: the slope jumps from (1+alpha) "
     "delta^(alpha-1) inside to alpha delta^(alpha-1) outside (a jump of delta^(alpha-1)). It is C1 "
     "at 0 and everywhere else. Reported as measured; not part of Theorem 1's checks or the exit code.";
 
@@ -175,13 +179,19 @@ int run_table(const VerifyOptions& o) {
     throw std::invalid_argument(
         "--table needs --alphas and --deltas, or --config with a [bounds] table "
         "(e.g. configs/bounds.toml)");
+  std::optional<OutputFolder> folder;
+  if (!o.out.empty())
+    folder.emplace(OutputFolder::open(o.out,
+                                      {"verify-bounds", settings_fingerprint({{"alphas", alphas}, {"deltas", deltas}})},
+                                      FolderAccess::exclusive, o.force));
   const std::vector<BoundTableRow> rows = bound_table(alphas, deltas);  // validates every value
   bool all = true;
   for (const auto& r : rows) all = all && r.theorem_holds;
   const std::string md = bound_table_markdown(rows);
   if (!o.out.empty()) {
-    write_file_atomic(o.out + "/bounds_table.csv", bound_table_csv(rows));
-    write_file_atomic(o.out + "/bounds_table.md", md);
+    folder->unit().stage("bounds_table.csv", bound_table_csv(rows));
+    folder->unit().stage("bounds_table.md", md);
+    folder->unit().commit({}, "bounds_table.md");
   }
   const int code = all ? 0 : kExitCheckFailed;
   if (o.json) {
@@ -381,6 +391,7 @@ void register_verify_bounds(Registry& r) {
                   "--table: a TOML with a [bounds] table (alphas, deltas), e.g. configs/bounds.toml")
       ->needs(table);
   sub->add_option("--out", o->out, "--table: write <DIR>/bounds_table.csv and <DIR>/bounds_table.md")->needs(table);
+  add_force_option(sub, o->force);
   auto* run =
       sub->add_option("--run", o->run,
                       "Check the bounds along e1..eN of <DIR>/timeseries.csv (alpha, delta from <DIR>/record.json "

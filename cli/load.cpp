@@ -5,6 +5,7 @@
 #include "armtune/config/format.hpp"
 #include "armtune/optimisers/readers/ensemble_reader.hpp"
 #include "armtune/optimisers/readers/tuning_reader.hpp"
+#include "limits.hpp"
 
 namespace armtune::cli {
 
@@ -38,6 +39,11 @@ Loaded load_config(const ExperimentArgs& args) {
   if (root.has("sweep_boundary")) l.sweep_boundary = read_sweep_boundary(root.child("sweep_boundary"));
   if (root.has("benchmark")) l.benchmark = read_benchmark(root.child("benchmark"), l.x.seed);
   l.x.doc->check_unknown();
+  // Resource caps before any work: one recorded run (every command makes at least one: the
+  // time series, a tuned θ's metrics, a sweep point) and the configured thread counts.
+  check_recorded_runs(l.x, 1);
+  if (l.tuning) check_threads(l.x, static_cast<long>(l.tuning->threads), "tuning.threads");
+  if (l.sweep_boundary) check_threads(l.x, l.sweep_boundary->sweep.threads, "sweep_boundary.threads");
   return l;
 }
 

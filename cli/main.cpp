@@ -4,9 +4,10 @@
 #include "armtune/analysis/study_config.hpp"
 #include "armtune/config/config.hpp"
 #include "armtune/optimisers/optimizer.hpp"
-#include "armtune/toolkit/parallel.hpp"
+#include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/plants/plant.hpp"
 #include "armtune/toolkit/laws.hpp"
+#include "armtune/toolkit/parallel.hpp"
 #include "armtune/version.hpp"
 #include "commands.hpp"
 #include "flag_values.hpp"
@@ -33,6 +34,16 @@ void add_run_set_flags(CLI::App* sub, std::size_t& runs, std::size_t& budget, lo
 void add_plant_option(CLI::App* sub, std::string& plant) {
   add_choice_flag(sub, "--plant", plant, plant_kind_names(),
                   "Plant: " + join(plant_kind_names(), " | ") + " (default: the config's plant.kind)");
+}
+
+void add_lanes_option(CLI::App* sub, long& lanes) {
+  add_integer_flag(sub, "--lanes", lanes, 0, kMaxLanes,
+                   "SIMD lanes per thread: 1 = scalar path, 0 = one vector of the widest target this CPU runs "
+                   "(default: tuning.lanes; docs/lanes.md)");
+}
+
+void add_force_option(CLI::App* sub, bool& force) {
+  sub->add_flag("--force", force, "Replace the results of another run or command in --out");
 }
 
 void add_law_option(CLI::App* sub, std::string& law) {
@@ -63,6 +74,7 @@ int main(int argc, char** argv) {
   register_dynamics(reg);
   register_export_mjcf(reg);
   register_simulate(reg);
+  register_evaluate(reg);
   register_compare(reg);
   register_tune(reg);
   register_verify_bounds(reg);

@@ -16,15 +16,13 @@
 #include <system_error>
 
 #include "armtune/config/error.hpp"
+#include "folder_files.hpp"
 
 namespace armtune::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-const char* kMeta = ".armtune";
-const char* kRecord = "record.json";
+namespace detail {
 
 std::string meta(const std::string& dir, const std::string& name) { return dir + "/" + kMeta + "/" + name; }
 
@@ -43,7 +41,6 @@ std::vector<std::string> read_lines(const std::string& path) {
   return out;
 }
 
-// Writes path through path.tmp.<pid> and a rename, with fsync; throws "cannot write <path>: …".
 void write_durable(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -74,6 +71,14 @@ void write_durable(const std::string& path, const std::string& content) {
   }
 }
 
+}  // namespace detail
+
+using namespace detail;
+
+namespace {
+
+const char* kRecord = "record.json";
+
 std::string joined(const std::vector<std::string>& names) {
   std::string s;
   for (const std::string& n : names) s += n + "\n";
@@ -100,33 +105,22 @@ void remove_orphans(const std::string& dir) {
   }
 }
 
-// Refuses a path that cannot hold results, with the reason (exit 2 before any work).
-void check_writable(const std::string& dir) {
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw ConfigError("--out " + dir + ": is a file, not a folder");
-  fs::create_directories(fs::path(dir) / kMeta, ec);
-  if (ec) throw ConfigError("--out " + dir + ": cannot create the folder: " + ec.message());
-  const std::string probe = meta(dir, "probe.tmp." + std::to_string(::getpid()));
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw ConfigError("--out " + dir + ": cannot write into the folder: " + std::strerror(errno));
-  ::close(fd);
-  ::unlink(probe.c_str());
-}
-
 }  // namespace
 
 // ---- FolderLock ---------------------------------------------------------------------------------
 
 std::optional<FolderLock> FolderLock::take(const std::string& dir, FolderAccess access, const std::string& command,
-                                           bool or_nullopt) {
+                                           bool or_nullopt, bool* alone) {
   std::error_code ec;
   fs::create_directories(fs::path(dir) / kMeta, ec);
   const std::string path = meta(dir, "folder.lock");
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw ConfigError("--out " + dir + ": cannot lock the folder: " + std::strerror(errno));
-  const int how = (access == FolderAccess::exclusive ? LOCK_EX : LOCK_SH) | LOCK_NB;
-  if (::flock(fd, how) != 0) {
+  // Shared: exclusive first, so the one who finds the folder free may (re)write its marker.
+  int rc = ::flock(fd, LOCK_EX | LOCK_NB);
+  if (alone) *alone = rc == 0;
+  if (rc != 0 && errno == EWOULDBLOCK && access == FolderAccess::shared) rc = ::flock(fd, LOCK_SH | LOCK_NB);
+  if (rc != 0) {
     const int err = errno;
     std::string holder = read_all(path);
     while (!holder.empty() && holder.back() == '\n') holder.pop_back();
@@ -141,6 +135,24 @@ std::optional<FolderLock> FolderLock::take(const std::string& dir, FolderAccess 
   const std::string me = "pid " + std::to_string(::getpid()) + ", armtune " + command + "\n";
   if (::ftruncate(fd, 0) == 0) (void)!::pwrite(fd, me.data(), me.size(), 0);
   return FolderLock(fd);
+}
+
+FolderLock FolderLock::wait(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw ConfigError("cannot lock " + path + ": " + std::strerror(errno));
+  int rc;
+  do rc = ::flock(fd, LOCK_EX);
+  while (rc != 0 && errno == EINTR);
+  if (rc != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw ConfigError("cannot lock " + path + ": " + std::strerror(err));
+  }
+  return FolderLock(fd);
+}
+
+void FolderLock::share() {
+  if (fd_ >= 0) (void)::flock(fd_, LOCK_SH);  // a conversion never conflicts with shared holders
 }
 
 FolderLock::~FolderLock() {
@@ -175,6 +187,14 @@ void Unit::recover() {
   remove_orphans(dir_ + "/" + kMeta);
 }
 
+bool Unit::committed(const std::string& dir, const std::string& name) {
+  std::error_code ec;
+  if (!fs::exists(fs::path(dir) / kMeta, ec)) return fs::exists(fs::path(dir) / name, ec);
+  const std::vector<std::string> names = read_lines(meta(dir, "files"));
+  // Listed and present: a marker file removed by hand (to recompute the job) is not committed.
+  return std::find(names.begin(), names.end(), name) != names.end() && fs::exists(fs::path(dir) / name, ec);
+}
+
 void Unit::stage(const std::string& name, const std::string& content) {
   const fs::path p = fs::path(meta(dir_, "staging")) / name;
   std::error_code ec;
@@ -190,13 +210,7 @@ void Unit::stage(const std::string& name, const std::string& content) {
   if (std::find(staged_.begin(), staged_.end(), name) == staged_.end()) staged_.push_back(name);
 }
 
-std::string Unit::staging_dir() const {
-  std::error_code ec;
-  fs::create_directories(meta(dir_, "staging"), ec);
-  return meta(dir_, "staging");
-}
-
-void Unit::commit(const std::vector<std::string>& keep) {
+void Unit::commit(const std::vector<std::string>& keep, const std::string& last) {
   std::error_code ec;
   const fs::path staging = meta(dir_, "staging");
   for (auto it = fs::recursive_directory_iterator(staging, ec); !ec && it != fs::recursive_directory_iterator();
@@ -208,8 +222,9 @@ void Unit::commit(const std::vector<std::string>& keep) {
   }
   ec.clear();
   std::vector<std::string> order = staged_;
-  // record.json last: a reader that finds it finds every other file of the run.
-  std::stable_partition(order.begin(), order.end(), [](const std::string& n) { return n != kRecord; });
+  // The marker (record.json) last: a reader that finds it finds every other file of the run.
+  const std::string marker = last.empty() ? kRecord : last;
+  std::stable_partition(order.begin(), order.end(), [&](const std::string& n) { return n != marker; });
   std::vector<std::string> names = order;
   const std::vector<std::string> old = files();
   for (const std::string& k : keep)
@@ -252,65 +267,5 @@ void Unit::adopt_figures(const std::vector<std::string>& pngs) {
 }
 
 std::vector<std::string> Unit::files() const { return read_lines(meta(dir_, "files")); }
-
-// ---- OutputFolder -------------------------------------------------------------------------------
-
-OutputFolder OutputFolder::open(const std::string& dir, const FolderClaim& claim, FolderAccess access, bool force) {
-  std::error_code ec;
-  const bool existed = fs::exists(dir, ec);
-  check_writable(dir);
-  std::optional<FolderLock> lock = [&] {
-    try {
-      return FolderLock::take(dir, access, claim.command);
-    } catch (...) {
-      if (!existed) fs::remove_all(dir, ec);
-      throw;
-    }
-  }();
-  OutputFolder f(dir, std::move(*lock));
-  f.created_ = !existed;
-  const std::string marker = meta(dir, "folder.json");
-  if (fs::exists(marker, ec) && !force) {
-    nlohmann::json old;
-    try {
-      old = nlohmann::json::parse(read_all(marker));
-    } catch (const nlohmann::json::exception&) {
-      throw ConfigError(marker + ": not a valid marker; use --force to replace the folder's results");
-    }
-    const std::string cmd = old.value("command", std::string()), fp = old.value("fingerprint", std::string());
-    if (cmd != claim.command)
-      throw ConfigError("--out " + dir + ": holds the results of `armtune " + cmd + "`, not of `armtune " +
-                        claim.command + "`; use another --out, or --force to replace them");
-    if (fp != claim.fingerprint)
-      throw ConfigError("--out " + dir + ": holds the results of another `armtune " + cmd + "` run (fingerprint " + fp +
-                        ", this run " + claim.fingerprint + "); use another --out, or --force to replace them");
-  } else {
-    // A legacy folder (results without a marker) is claimed as it is: its files are not in a
-    // manifest, so none is removed.
-    const nlohmann::json j = {{"command", claim.command}, {"fingerprint", claim.fingerprint}};
-    try {
-      write_durable(marker, j.dump(2) + "\n");
-    } catch (const std::runtime_error& e) {
-      throw ConfigError(std::string("--out ") + dir + ": " + e.what());
-    }
-  }
-  f.unit_.emplace(dir);
-  return f;
-}
-
-OutputFolder::~OutputFolder() {
-  if (!created_ || dir_.empty()) return;
-  std::error_code ec;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir_, ec))
-    if (e.path().filename() != kMeta) return;  // a result (or a job folder) is there: keep it
-  fs::remove_all(dir_, ec);
-}
-
-std::optional<OutputFolder::Job> OutputFolder::try_job(const std::string& relative) const {
-  const std::string d = dir_ + "/" + relative;
-  std::optional<FolderLock> l = FolderLock::take(d, FolderAccess::exclusive, "job", /*or_nullopt=*/true);
-  if (!l) return std::nullopt;
-  return Job{std::move(*l), Unit(d)};
-}
 
 }  // namespace armtune::cli

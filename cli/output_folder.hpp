@@ -4,12 +4,15 @@
 //
 // Layout (hidden bookkeeping beside the results):
 //   D/.armtune/folder.lock   flock(2) target; holds "pid <pid> command <cmd>" of the holder
-//   D/.armtune/folder.json   marker {command, fingerprint}: which run's results D holds
+//   D/.armtune/folder.json   marker {command, fingerprint, settings}: which run's results D holds
+//   D/.armtune/claim.lock    held while a process checks or writes the marker (never long)
+//   D/.armtune/unit.lock     held by the shard that writes D's own files (shared access)
 //   U/.armtune/files         manifest: the result files of unit U, one name a line
 //   U/.armtune/commit        journal of a commit in progress (its presence = committed)
 //   U/.armtune/staging/      the new files before they are moved into U
-// A unit U is D itself or a job folder under D (a study's runs/<optimizer>/<r>): each job is
-// its own unit with its own lock (U/.armtune/folder.lock), so resume and shards work per job.
+// A unit U is D itself or a job folder under D (a study's runs/<optimizer>/<r>, a sweep's
+// points/<k>): each job is its own unit with its own lock (U/.armtune/folder.lock), so resume,
+// shards and MPI ranks work per job (cli/job_list.hpp).
 //
 // Commit protocol (Unit::commit): every file is written under staging/ (a full disk or a
 // read-only file system fails here, with the path, and U is untouched); the journal listing the
@@ -28,29 +31,41 @@
 namespace armtune::cli {
 
 // Which run a folder holds: the command, and a fingerprint of the settings that decide its
-// results (settings_fingerprint of study_common.hpp, or any stable hash).
+// results (settings_fingerprint of study_common.hpp, or any stable hash). `settings` (optional)
+// is stored in the marker so that a refusal can name the settings that differ.
 struct FolderClaim {
   std::string command;
   std::string fingerprint;
+  nlohmann::json settings;  // null: not stored
+  // A job list's folder (study, sweep, benchmark): its jobs are committed one by one, so when
+  // --force replaces another run the earlier run's job folders and summary go at once.
+  bool jobs = false;
 };
 
 enum class FolderAccess {
-  exclusive,  // one process (tune, simulate, compare, a whole study)
-  shared,     // several processes of ONE run (shards of a study): the marker must match, the
-              // jobs are locked one by one (OutputFolder::try_job)
+  exclusive,  // one process (tune, simulate, compare, a study without --shard)
+  shared,     // several processes of ONE run (--shard slices, an MPI rank 0): the marker must
+              // match, each job is locked by itself (OutputFolder::try_job), and the folder's own
+              // files (the summary) are written under a lock of their own
 };
 
-// An advisory lock on dir/.armtune/folder.lock, released when the object (or the process) ends.
+// An advisory flock(2) on a file, released when the object (or the process) ends.
 class FolderLock {
  public:
-  // Never waits. Throws ConfigError naming the holder (pid, command) when another process holds
-  // a conflicting lock; returns nullopt instead when `or_nullopt`.
+  // The lock of folder `dir` (dir/.armtune/folder.lock). Never waits. exclusive: LOCK_EX;
+  // shared: LOCK_EX when nobody else holds it (`alone` set true), else LOCK_SH. Throws
+  // ConfigError naming the holder (pid, command) when the lock conflicts; returns nullopt
+  // instead when `or_nullopt`.
   static std::optional<FolderLock> take(const std::string& dir, FolderAccess access, const std::string& command,
-                                        bool or_nullopt = false);
+                                        bool or_nullopt = false, bool* alone = nullptr);
+  // A blocking LOCK_EX on `path` (created): short critical sections (the marker's claim).
+  static FolderLock wait(const std::string& path);
   FolderLock(FolderLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
   FolderLock& operator=(FolderLock&&) = delete;
   FolderLock(const FolderLock&) = delete;
   ~FolderLock();
+  // LOCK_EX -> LOCK_SH (a shard that claimed the folder alone lets the other shards in).
+  void share();
 
  private:
   explicit FolderLock(int fd) : fd_(fd) {}
@@ -64,15 +79,18 @@ class Unit {
   explicit Unit(std::string dir);
   const std::string& dir() const { return dir_; }
 
+  // True when `name` is among the committed files of the unit in `dir` (its manifest) and on
+  // disk (removing it by hand asks for the job again); reads only, takes no lock. A folder written before units existed
+  // (no .armtune/) counts `name` as committed when it exists: such writers wrote their marker file last.
+  static bool committed(const std::string& dir, const std::string& name);
+
   // Writes `content` to staging/<name> (name: a file name, may contain '/'); throws
   // std::runtime_error "cannot write <path>: <reason>" (ENOSPC, EROFS …) after removing staging.
   void stage(const std::string& name, const std::string& content);
-  // The staging folder (created): a file written into it directly (e.g. by a job's after_tune)
-  // is committed with the staged ones.
-  std::string staging_dir() const;
-  // Commits the staged files (record.json last). `keep`: files of the manifest to keep although
-  // not staged (e.g. record.json when only plots are added); every other earlier file goes.
-  void commit(const std::vector<std::string>& keep = {});
+  // Commits the staged files (record.json last, or `last` when given: the file whose presence
+  // marks the unit finished). `keep`: files of the manifest to keep although not staged;
+  // every other earlier file goes.
+  void commit(const std::vector<std::string>& keep = {}, const std::string& last = "");
   // Adds files already written into dir (the figures gnuplot writes) to the manifest.
   void adopt(const std::vector<std::string>& names);
   // adopt() for figures written by gnuplot: each PNG (a path in dir) and its .gp script.
@@ -90,33 +108,45 @@ class OutputFolder {
  public:
   // Checks `dir` before any work: creates it (and .armtune/); refuses with ConfigError (exit 2,
   // one line naming the path) a path that is a file, a folder that cannot be written or is on a
-  // read-only file system, a folder locked by another process (naming it), and a folder that
-  // holds another command's or another run's results (marker) unless `force`. The marker is
-  // written when absent (or forced) — never before these checks pass.
+  // read-only file system, a folder locked by another process (naming it; with `shared`, only
+  // an exclusive holder conflicts), and a folder that holds another command's or another run's
+  // results (marker; naming up to five differing settings) unless `force` — and never while
+  // shards of that other run hold it. The check and the marker's write happen under a short
+  // claim lock (.armtune/claim.lock), so shards starting at once bind the folder to one run.
   // A folder that open() created and that holds no result when the object ends (the command
   // was refused or failed before its first commit) is removed again: a refusal writes nothing.
   static OutputFolder open(const std::string& dir, const FolderClaim& claim, FolderAccess access, bool force);
   OutputFolder(OutputFolder&& o) noexcept
-      : dir_(std::move(o.dir_)), lock_(std::move(o.lock_)), created_(o.created_), unit_(std::move(o.unit_)) {
+      : dir_(std::move(o.dir_)),
+        access_(o.access_),
+        lock_(std::move(o.lock_)),
+        unit_lock_(std::move(o.unit_lock_)),
+        created_(o.created_),
+        unit_(std::move(o.unit_)) {
     o.created_ = false;
   }
+  OutputFolder& operator=(OutputFolder&&) = delete;
   ~OutputFolder();
 
   const std::string& dir() const { return dir_; }
-  // The folder's own unit (its top-level result files).
-  Unit& unit() { return *unit_; }
-  // A job folder (dir/<relative>) as a unit with its own exclusive lock, or nullopt when
-  // another process (a shard) holds it.
+  // The folder's own unit (its top-level result files). With shared access its first call waits
+  // for .armtune/unit.lock (held until the object ends), so two shards never commit at once.
+  Unit& unit();
+  // A job folder (a path under dir(), e.g. dir()/runs/aspso/1) as a unit with its own exclusive
+  // lock, or nullopt when another process (a shard, an MPI rank 0) holds it.
   struct Job {
     FolderLock lock;
     Unit unit;
   };
-  std::optional<Job> try_job(const std::string& relative) const;
+  std::optional<Job> try_job(const std::string& job_dir) const;
 
  private:
-  OutputFolder(std::string dir, FolderLock lock) : dir_(std::move(dir)), lock_(std::move(lock)) {}
+  OutputFolder(std::string dir, FolderAccess access, FolderLock lock)
+      : dir_(std::move(dir)), access_(access), lock_(std::move(lock)) {}
   std::string dir_;
+  FolderAccess access_;
   FolderLock lock_;
+  std::optional<FolderLock> unit_lock_;
   bool created_ = false;  // open() made the folder
   std::optional<Unit> unit_;
 };

@@ -1,9 +1,7 @@
 #include "study_common.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -13,8 +11,6 @@
 #include "progress_log.hpp"
 
 namespace armtune::cli {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -35,19 +31,6 @@ nlohmann::json read_json(const std::string& path) {
 }
 
 double number_or_nan(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : kMissing; }
-
-// "/a/b/0" -> "a.b[0]"-like dotted text for messages.
-std::string dotted(const std::string& pointer) {
-  std::string s = pointer.empty() ? std::string() : pointer.substr(1);
-  for (char& c : s)
-    if (c == '/') c = '.';
-  return s;
-}
-
-std::string short_json(const nlohmann::json& j) {
-  std::string s = j.dump();
-  return s.size() > 40 ? s.substr(0, 37) + "..." : s;
-}
 
 }  // namespace
 
@@ -85,107 +68,39 @@ std::string settings_fingerprint(const nlohmann::json& settings) {
   return buf;
 }
 
-void claim_output_dir(const std::string& dir, const std::string& command, const nlohmann::json& settings) {
-  const std::string path = dir + "/study.json";
-  const std::string fp = settings_fingerprint(settings);
-  if (!fs::exists(path)) {
-    nlohmann::json j = {{"command", command}, {"fingerprint", fp}, {"settings", settings}};
-    write_file_atomic(path, j.dump(2) + "\n");
-    return;
-  }
-  const nlohmann::json old = read_json(path);
-  const std::string old_cmd = old.value("command", std::string());
-  if (old_cmd != command)
-    throw ConfigError(path + ": " + dir + " holds the output of `armtune " + old_cmd + "`, not of `armtune " + command +
-                      "`; use another --out");
-  if (old.value("fingerprint", std::string()) == fp) return;
-  std::string diffs;
-  int shown = 0;
-  const nlohmann::json patch = nlohmann::json::diff(old.value("settings", nlohmann::json::object()), settings);
-  for (const nlohmann::json& op : patch) {
-    if (shown == 5) {
-      diffs += ", ...";
-      break;
-    }
-    const std::string p = op.value("path", std::string());
-    const std::string kind = op.value("op", std::string());
-    nlohmann::json::json_pointer ptr(p);
-    const nlohmann::json& before = old["settings"];
-    std::string was = before.contains(ptr) ? short_json(before.at(ptr)) : "(absent)";
-    std::string now = kind == "remove" ? "(absent)" : short_json(op.value("value", nlohmann::json()));
-    diffs += (shown ? ", " : "") + dotted(p) + ": " + was + " -> " + now;
-    ++shown;
-  }
-  throw ConfigError(path + ": " + dir + " holds a " + command + " with other settings (" + diffs +
-                    "); its runs cannot be mixed with these. Use another --out, or remove " + dir + " to start over");
+bool run_finished(const std::string& dir) { return Unit::committed(dir, "record.json"); }
+
+std::string TuneJobList::start_note(std::size_t k) const { return ", seed " + std::to_string(make_(k).seed); }
+
+bool TuneJobList::finished(std::size_t k) const {
+  const TuneJob j = make_(k);
+  if (!run_finished(j.dir)) return false;
+  const nlohmann::json rec = read_json(j.dir + "/record.json");
+  const std::string fp = rec.contains("study") ? rec["study"].value("fingerprint", std::string()) : "";
+  if (fp != j.extra.value("fingerprint", std::string()))
+    throw ConfigError(j.dir + "/record.json: a run of another " + what_ + " (fingerprint " + fp +
+                      "); remove it or use another --out");
+  return true;
 }
 
-bool run_finished(const std::string& dir) { return fs::exists(dir + "/record.json"); }
-
-OutputFolder open_study_folder(const std::string& dir, const std::string& command, const nlohmann::json& settings,
-                               bool force) {
-  std::error_code ec;
-  if (!force && fs::is_regular_file(dir + "/study.json", ec)) claim_output_dir(dir, command, settings);
-  OutputFolder f = OutputFolder::open(dir, {command, settings_fingerprint(settings)}, FolderAccess::exclusive, force);
-  if (force) fs::remove(dir + "/study.json", ec);
-  claim_output_dir(dir, command, settings);
-  return f;
-}
-
-TuneResult run_one_job(const TuneJob& j, Unit& unit, const std::string& progress_label) {
+JobResult TuneJobList::run(std::size_t k) const {
+  const TuneJob j = make_(k);
+  // The live log is an observation, not a result: written where the job runs, not committed.
   ProgressLog live(j.dir + "/progress.jsonl");
-  const TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, progress_label, {j.ensemble, live.observer()});
-  unit.stage("convergence.csv", convergence_csv(r.opt.log));
-  unit.stage("best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed));
-  if (j.after_tune) {
-    TuneJob staged = j;
-    staged.dir = unit.staging_dir();
-    j.after_tune(staged, r);
-  }
+  const TuneResult r =
+      tune(*j.x, j.tuning, j.seed, /*progress=*/true, what_ + " " + j.label, {j.ensemble, live.observer()});
+  JobResult out;
+  out.files.push_back({"convergence.csv", convergence_csv(r.opt.log)});
+  out.files.push_back({"best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed)});
   nlohmann::json rec = tune_record(*j.x, j.tuning, r, j.seed);
   rec["command"] = j.command;
   rec["study"] = j.extra;
-  unit.stage("record.json", rec.dump(2) + "\n");
-  unit.commit();  // record.json last: marks the run finished
-  return r;
-}
-
-void run_jobs(const OutputFolder& folder, const std::vector<TuneJob>& jobs, const std::string& what) {
-  std::vector<const TuneJob*> pending;
-  std::size_t finished = 0;
-  for (const TuneJob& j : jobs) {
-    if (!run_finished(j.dir)) {
-      pending.push_back(&j);
-      continue;
-    }
-    const nlohmann::json rec = read_json(j.dir + "/record.json");
-    const std::string fp = rec.contains("study") ? rec["study"].value("fingerprint", std::string()) : "";
-    if (fp != j.extra.value("fingerprint", std::string()))
-      throw ConfigError(j.dir + "/record.json: a run of another " + what + " (fingerprint " + fp +
-                        "); remove it or use another --out");
-    ++finished;
-  }
-  if (finished > 0)
-    std::fprintf(stderr, "%s: skipping %zu finished runs (of %zu); %zu to do\n", what.c_str(), finished, jobs.size(),
-                 pending.size());
-  const auto start = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < pending.size(); ++k) {
-    const TuneJob& j = *pending[k];
-    std::fprintf(stderr, "%s: %s, seed %llu (%zu of %zu to do)\n", what.c_str(), j.label.c_str(),
-                 static_cast<unsigned long long>(j.seed), k + 1, pending.size());
-    const std::string rel = fs::path(j.dir).lexically_relative(folder.dir()).string();
-    std::optional<OutputFolder::Job> unit = folder.try_job(rel);
-    if (!unit) {
-      std::fprintf(stderr, "%s: %s is being run by another process; left to it\n", what.c_str(), j.label.c_str());
-      continue;
-    }
-    const TuneResult r = run_one_job(j, unit->unit, what + " " + j.label);
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double left = el / static_cast<double>(k + 1) * static_cast<double>(pending.size() - k - 1);
-    std::fprintf(stderr, "%s: %s: best J %.6g in %.1f s; %zu/%zu runs done, %.0f s elapsed, ~%.0f s left\n",
-                 what.c_str(), j.label.c_str(), r.opt.best_value, r.opt.wall_seconds, finished + k + 1, jobs.size(), el,
-                 left);
-  }
+  if (j.more) j.more(r, out.files, rec);
+  out.files.push_back({"record.json", rec.dump(2) + "\n"});  // last: marks the run finished
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "best J %.6g in %.1f s", r.opt.best_value, r.opt.wall_seconds);
+  out.summary = buf;
+  return out;
 }
 
 FinishedRun read_run(const std::string& dir) {

@@ -1,7 +1,8 @@
-// What `armtune study` and `armtune sweep-weights` share: the settings fingerprint that keeps
-// one output directory to one study, resumable run directories (a run counts as finished once
-// its record.json exists — written atomically and last), the sequential run loop with an ETA
-// over all runs, and reading finished runs back.
+// What `armtune study`, `armtune sweep-weights` and `armtune benchmark` share: the settings
+// fingerprint that keeps one output folder to one study (its marker, output_folder.hpp),
+// resumable run folders (each an output unit; a run counts as finished once its record.json is
+// committed — moved last), tuning runs as a job list (run in one process, as shards or over MPI
+// by job_list.hpp), and reading finished runs back.
 #pragma once
 
 #include <cstdint>
@@ -15,9 +16,9 @@
 #include "armtune/config/config.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/experiment.hpp"
-#include "output_folder.hpp"
-#include "tune_outputs.hpp"
 #include "ensemble.hpp"
+#include "job_list.hpp"
+#include "tune_outputs.hpp"
 
 namespace armtune::cli {
 
@@ -33,11 +34,6 @@ nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nl
 // FNV-1a 64-bit hash of the settings' JSON text (keys sorted), 16 hex digits.
 std::string settings_fingerprint(const nlohmann::json& settings);
 
-// Binds `dir` to these settings: writes dir/study.json {command, fingerprint, settings} when it
-// is absent; otherwise checks that its command and fingerprint match. On a mismatch throws
-// ConfigError (exit code 2) naming up to five differing settings, before anything is written.
-void claim_output_dir(const std::string& dir, const std::string& command, const nlohmann::json& settings);
-
 // One tuning run of a study: where it goes and what it runs.
 struct TuneJob {
   std::string label;  // progress label, e.g. "aspso run 3/5"
@@ -47,36 +43,45 @@ struct TuneJob {
   std::uint64_t seed = 0;
   std::string command;   // "study" | "sweep-weights" | "benchmark", stored in the record
   nlohmann::json extra;  // stored under record["study"] (must hold "fingerprint")
-  // Called once the run's convergence.csv and best_params.toml are written and before its
-  // record.json (so what it writes into `dir` is part of the finished run), e.g. the benchmark's
-  // re-simulation on the validation scenarios. Empty: nothing.
-  std::function<void(const TuneJob&, const TuneResult&)> after_tune;
+  // Optional (e.g. the benchmark's re-simulation on its validation scenarios): called after the
+  // tuning run with the job's files so far (convergence.csv, best_params.toml), before anything
+  // is committed; may add files (committed before record.json, so they are part of a finished
+  // run) and fields to the record. Writes nothing itself (an MPI worker has no output folder).
+  std::function<void(const TuneResult&, std::vector<JobFile>& files, nlohmann::json& record)> more;
   const Ensemble* ensemble = nullptr;  // [tuning.ensemble]'s members, or null: x alone
 };
 
-// True when dir/record.json exists.
+// True when dir/record.json is committed (Unit::committed).
 bool run_finished(const std::string& dir);
 
-// Runs one job whatever its state: tunes, stages convergence.csv and best_params.toml in `unit`,
-// calls after_tune with a copy of the job whose `dir` is the unit's staging folder (what it
-// writes there is part of the run), then stages record.json and commits the unit (record.json
-// last: it marks the run finished). The unit of work of run_jobs (and of any other distribution
-// of a job list). `progress_label`: the label of the tuner's progress lines.
-TuneResult run_one_job(const TuneJob& job, Unit& unit, const std::string& progress_label);
+// A list of tuning runs as a job list (job_list.hpp): job k is jobs[k]; it writes
+// convergence.csv, best_params.toml, then record.json (the commit marker); finished(k) also
+// checks that the record carries the job's fingerprint. `what` prefixes messages ("study").
+// While a job runs, the process running it writes its live log <dir>/progress.jsonl
+// (progress_log.hpp) there: under MPI on the worker's host, at the same path.
+class TuneJobList : public JobList {
+ public:
+  // Job k is make(k) (k < count), built when asked for and not kept: a study of 100 000 runs per
+  // optimiser holds no list of 400 000 jobs (issue 14). `make` must give the same job for the
+  // same k every time.
+  TuneJobList(std::size_t count, std::function<TuneJob(std::size_t)> make, std::string what)
+      : count_(count), make_(std::move(make)), what_(std::move(what)) {}
+  // A list held by the caller (it must outlive this object).
+  TuneJobList(const std::vector<TuneJob>& jobs, std::string what)
+      : TuneJobList(
+            jobs.size(), [&jobs](std::size_t k) { return jobs[k]; }, std::move(what)) {}
+  std::size_t size() const override { return count_; }
+  std::string dir(std::size_t k) const override { return make_(k).dir; }
+  std::string label(std::size_t k) const override { return make_(k).label; }
+  std::string start_note(std::size_t k) const override;
+  bool finished(std::size_t k) const override;
+  JobResult run(std::size_t k) const override;
 
-// Runs the unfinished jobs of `folder` in order (a finished one is skipped; "skipping N finished
-// runs" on stderr; one whose job lock another process holds — a shard — is left to it), each a
-// unit of the folder committed as soon as it ends (progress.jsonl written live while it runs,
-// progress_log.hpp): convergence.csv, best_params.toml, then record.json. Progress on stderr: the running job, its best J, runs done and an ETA over all the
-// runs still to do. Throws ConfigError (exit 2) if a finished run's record carries another
-// fingerprint than its job.
-void run_jobs(const OutputFolder& folder, const std::vector<TuneJob>& jobs, const std::string& what);
-
-// Opens `dir` for a study-like command (study, sweep-weights): an existing study.json is checked
-// first (its message names the differing settings), then OutputFolder::open, then study.json is
-// written when absent (claim_output_dir).
-OutputFolder open_study_folder(const std::string& dir, const std::string& command, const nlohmann::json& settings,
-                               bool force);
+ private:
+  std::size_t count_;
+  std::function<TuneJob(std::size_t)> make_;
+  std::string what_;
+};
 
 // A finished run read back from dir/record.json (and convergence.csv for the curves).
 struct FinishedRun {

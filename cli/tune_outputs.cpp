@@ -60,13 +60,17 @@ TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, 
   // without an ensemble this is the single-scenario cost, identical to TuningCost(x, space, threads)
   TuningCost cost(x, ensemble ? hooks.ensemble->experiments(x) : std::vector<const Experiment*>{&x},
                   ensemble ? hooks.ensemble->aggregate : EnsembleAggregate::mean, t.space, res.threads);
+  cost.use_lanes(t.lanes);
+  res.simd_target = cost.simd_target();
+  res.lanes = cost.lanes();
   OptimizerSettings settings = t.settings;
   settings.aspso.threads = res.threads;
   settings.pso.threads = res.threads;
   std::unique_ptr<Optimizer> opt = make_optimizer(t.optimizer, settings);
   const std::string label = progress_label.empty() ? "tune " + t.optimizer : progress_label;
   Progress p(label + " (" + std::to_string(t.space.dimension()) + "-D, budget " +
-             std::to_string(t.stop.max_evaluations) + ", " + std::to_string(res.threads) + " threads)");
+             std::to_string(t.stop.max_evaluations) + ", " + std::to_string(res.threads) + " threads, " +
+             res.simd_target + " × " + std::to_string(res.lanes) + " lanes)");
   IterationCallback line;
   if (progress) {
     line = [&](const IterationRecord& r) {
@@ -95,6 +99,10 @@ TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, 
   } else {
     res.best_run = cost.evaluate_detailed(res.opt.best_x.data());
   }
+  // A tuning run writes no time series: keep the metrics, drop the recorded signals at once
+  // (a study holds a TuneResult per job while it builds the job's files).
+  res.best_run.trace = Trace{};
+  for (RunResult& m : res.member_runs) m.trace = Trace{};
   if (progress) p.done("best J " + std::to_string(res.opt.best_value));
   return res;
 }
@@ -161,6 +169,7 @@ nlohmann::json tune_record(const Experiment& x, const TuningConfig& t, const Tun
   rec["stop_reason"] = r.opt.stop_reason;
   rec["wall_seconds"] = r.opt.wall_seconds;
   rec["threads"] = r.threads;
+  rec["simd"] = {{"target", r.simd_target}, {"lanes", r.lanes}};
   rec["early_termination"] = {{"tick_fraction_simulated", r.tick_fraction},
                               {"evaluations_stopped_early", r.truncated},
                               {"evaluations_diverged", r.diverged}};

@@ -25,6 +25,8 @@ struct TuneResult {
   double tick_fraction = 1.0;  // simulated / full control ticks (early-termination saving)
   long evaluations = 0, truncated = 0, diverged = 0;
   std::size_t threads = 1;
+  std::string simd_target = "scalar";  // the lane kernels' SIMD target, or "scalar" (lanes = 1)
+  int lanes = 1;                       // lanes per thread
 };
 
 // What a tuning run takes besides the experiment and its [tuning]: the ensemble whose aggregate J

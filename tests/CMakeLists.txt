@@ -20,6 +20,10 @@ else()
   message(STATUS "armtune tests: MuJoCo not found, test_plants_mujoco not built")
   list(FILTER test_srcs EXCLUDE REGEX "test_plants_mujoco\\.cpp$")
 endif()
+# The MPI tests run mpirun: built only with armtune's --mpi (ARMTUNE_MPI, top-level CMakeLists).
+if(NOT ARMTUNE_MPI)
+  list(FILTER test_srcs EXCLUDE REGEX "test_cli_mpi\\.cpp$")
+endif()
 foreach(src ${test_srcs})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX MATCH "^test_([a-z]+)_" _ ${name})
@@ -40,6 +44,9 @@ foreach(src ${test_srcs})
   endif()
   target_compile_definitions(${name} PRIVATE ARMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ARMTUNE_CLI="${CMAKE_BINARY_DIR}/bin/armtune")
+  if(name STREQUAL "test_cli_mpi")
+    target_compile_definitions(${name} PRIVATE ARMTUNE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARMTUNE_TEST_TIMEOUT})
 endforeach()
 
@@ -48,3 +55,7 @@ add_test(NAME find_package_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+
+# The per-target lane kernels define no code another translation unit could share (see the script).
+add_test(NAME lanes_symbols
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols.sh $<TARGET_FILE:armtune_plants> $<TARGET_FILE:armtune_toolkit>)

@@ -23,7 +23,7 @@ namespace {
 StudySample sample(const std::string& name, const std::vector<double>& costs, const std::vector<double>& mae = {}) {
   StudySample s{name, {}};
   for (std::size_t i = 0; i < costs.size(); ++i)
-    s.runs.push_back({costs[i], i < mae.size() ? mae[i] : kMissing, 100.0 + static_cast<double>(i), 2.0});
+    s.runs.push_back({costs[i], i < mae.size() ? mae[i] : kMissing, 100.0 + static_cast<double>(i)});
   return s;
 }
 
@@ -70,7 +70,6 @@ TEST(AnalysisStudySummary, RowsHoldType7SummariesAndExactTest) {
   EXPECT_NEAR(a.mae1_std, std::sqrt(2.0) * 1e-4, 1e-18);
   EXPECT_TRUE(std::isnan(p.mae1_mean));
   EXPECT_DOUBLE_EQ(a.evaluations_mean, 101.0);  // 100, 101, 102
-  EXPECT_DOUBLE_EQ(a.wall_mean, 2.0);
 }
 
 TEST(AnalysisStudySummary, TiesSwitchToTheCorrectedNormalTest) {
@@ -93,19 +92,19 @@ TEST(AnalysisStudySummary, CsvColumnsAndEmptyComparisonFields) {
   const std::vector<std::string> l = test::lines(csv);
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[0],
-            "optimizer,runs,best,median,mean,std,q1,q3,iqr,worst,mae1_mean,mae1_std,evaluations_mean,wall_mean,"
+            "optimizer,runs,best,median,mean,std,q1,q3,iqr,worst,mae1_mean,mae1_std,evaluations_mean,"
             "p_value,p_method,a12");
   const std::vector<std::string> a = test::split_csv(l[1]), p = test::split_csv(l[2]);
-  ASSERT_EQ(a.size(), 17u);
-  ASSERT_EQ(p.size(), 17u);
+  ASSERT_EQ(a.size(), 16u);
+  ASSERT_EQ(p.size(), 16u);
   EXPECT_EQ(a[0], "aspso");
   EXPECT_EQ(a[1], "3");
   EXPECT_EQ(a[3], "2");       // median
   EXPECT_EQ(a[10], "");       // no MAE given: empty, not "nan"
-  EXPECT_EQ(a[14] + a[15] + a[16], "");
-  EXPECT_EQ(p[14], "0.1");
-  EXPECT_EQ(p[15], "exact");
-  EXPECT_EQ(p[16], "1");
+  EXPECT_EQ(a[13] + a[14] + a[15], "");
+  EXPECT_EQ(p[13], "0.1");
+  EXPECT_EQ(p[14], "exact");
+  EXPECT_EQ(p[15], "1");
   // Without the reference nothing is compared.
   const std::vector<StudyRow> none = summarize_study({sample("pso", {4, 6, 5})});
   EXPECT_FALSE(none[0].compared);

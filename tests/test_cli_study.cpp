@@ -52,7 +52,7 @@ TEST(CliStudy, RunsResumesAndRefusesOtherSettings) {
   const std::string cmd = "study" + kTiny + " --optimizers aspso,pso --runs 2 --threads 2 --out '" + d.string() + "'";
   const test::CliOutput first = test::run_cli(cmd, "study1");
   ASSERT_EQ(first.code, 0) << first.err;
-  for (const char* f : {"study.json", "summary.csv", "summary.md"}) EXPECT_TRUE(fs::exists(d / f)) << f;
+  for (const char* f : {".armtune/folder.json", "summary.csv", "summary.md"}) EXPECT_TRUE(fs::exists(d / f)) << f;
   for (const char* o : {"aspso", "pso"})
     for (const char* r : {"1", "2"})
       for (const char* f : {"record.json", "convergence.csv", "best_params.toml"})
@@ -62,19 +62,19 @@ TEST(CliStudy, RunsResumesAndRefusesOtherSettings) {
   const std::vector<std::string> l = test::lines(csv);
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[0],
-            "optimizer,runs,best,median,mean,std,q1,q3,iqr,worst,mae1_mean,mae1_std,evaluations_mean,wall_mean,"
+            "optimizer,runs,best,median,mean,std,q1,q3,iqr,worst,mae1_mean,mae1_std,evaluations_mean,"
             "p_value,p_method,a12");
   const std::vector<std::string> a = test::split_csv(l[1]), p = test::split_csv(l[2]);
-  ASSERT_EQ(a.size(), 17u);
-  ASSERT_EQ(p.size(), 17u);
+  ASSERT_EQ(a.size(), 16u);
+  ASSERT_EQ(p.size(), 16u);
   EXPECT_EQ(a[0], "aspso");
   EXPECT_EQ(a[1], "2");
   EXPECT_EQ(a[12], "8");                 // evaluations per run = the budget
-  EXPECT_EQ(a[14] + a[15] + a[16], "");  // no test of ASPSO against itself
+  EXPECT_EQ(a[13] + a[14] + a[15], "");  // no test of ASPSO against itself
   EXPECT_EQ(p[0], "pso");
-  EXPECT_TRUE(p[15] == "exact" || p[15] == "normal") << p[15];
-  EXPECT_FALSE(p[14].empty());
-  EXPECT_FALSE(p[16].empty());
+  EXPECT_TRUE(p[14] == "exact" || p[14] == "normal") << p[14];
+  EXPECT_FALSE(p[13].empty());
+  EXPECT_FALSE(p[15].empty());
 
   // Seeds: run r has the seed mix of (seed_base = 1 from the config, r) for both optimisers.
   for (std::size_t r = 1; r <= 2; ++r) {

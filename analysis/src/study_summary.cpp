@@ -1,4 +1,4 @@
-// Tables of the optimiser study and the cost-weight sweep (SPEC §8). See study_summary.hpp.
+// Tables of the optimiser study and the cost-weight sweep (method.md §8.4–§8.6). See study_summary.hpp.
 #include "armtune/analysis/study_summary.hpp"
 
 #include <algorithm>
@@ -80,15 +80,13 @@ std::vector<StudyRow> summarize_study(const std::vector<StudySample>& samples, c
     StudyRow row;
     row.optimizer = s.optimizer;
     row.cost = summarize(costs[k]);
-    std::vector<double> mae, ev, wall;
+    std::vector<double> mae, ev;
     for (const StudyRun& r : s.runs) {
       mae.push_back(r.mae1);
       ev.push_back(r.evaluations);
-      wall.push_back(r.wall_seconds);
     }
     std::tie(row.mae1_mean, row.mae1_std) = mean_std(mae);
     row.evaluations_mean = mean_of(ev);
-    row.wall_mean = mean_of(wall);
     if (ref && s.optimizer != reference) {
       const MannWhitney mw = mann_whitney_u(costs[k], *ref);
       row.compared = true;
@@ -103,13 +101,13 @@ std::vector<StudyRow> summarize_study(const std::vector<StudySample>& samples, c
 
 std::string study_summary_csv(const std::vector<StudyRow>& rows) {
   std::string s =
-      "optimizer,runs,best,median,mean,std,q1,q3,iqr,worst,mae1_mean,mae1_std,evaluations_mean,wall_mean,p_value,"
-      "p_method,a12\n";
+      "optimizer,runs,best,median,mean,std,q1,q3,iqr,worst,mae1_mean,mae1_std,evaluations_mean,p_value,p_method,"
+      "a12\n";
   for (const StudyRow& r : rows) {
     const Summary& c = r.cost;
     s += r.optimizer + "," + std::to_string(c.n) + "," + cell(c.best) + "," + cell(c.median) + "," + cell(c.mean) +
          "," + cell(c.std) + "," + cell(c.q1) + "," + cell(c.q3) + "," + cell(c.iqr) + "," + cell(c.worst) + "," +
-         cell(r.mae1_mean) + "," + cell(r.mae1_std) + "," + cell(r.evaluations_mean) + "," + cell(r.wall_mean) + "," +
+         cell(r.mae1_mean) + "," + cell(r.mae1_std) + "," + cell(r.evaluations_mean) + "," +
          (r.compared ? cell(r.p_value) : "") + "," + (r.compared ? r.p_method : "") + "," +
          (r.compared ? cell(r.a12) : "") + "\n";
   }
@@ -122,16 +120,15 @@ std::string study_summary_markdown(const std::vector<StudyRow>& rows, const std:
   for (const StudyRow& r : rows)
     if (r.optimizer == reference) ref = &r;
   std::string s = "# Optimiser study\n\n" + context + "\n\n## Best cost per run\n\n";
-  s += "| optimizer | runs | best | median | mean | std | q1 | q3 | IQR | worst | evaluations | wall (s) | p vs " +
-       reference + " | method | A12 |\n";
-  s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n";
+  s += "| optimizer | runs | best | median | mean | std | q1 | q3 | IQR | worst | evaluations | p vs " + reference +
+       " | method | A12 |\n";
+  s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n";
   for (const StudyRow& r : rows) {
     const Summary& c = r.cost;
     s += "| " + r.optimizer + " | " + std::to_string(c.n) + " | " + md(c.best) + " | " + md(c.median) + " | " +
          md(c.mean) + " | " + md(c.std) + " | " + md(c.q1) + " | " + md(c.q3) + " | " + md(c.iqr) + " | " +
-         md(c.worst) + " | " + md(r.evaluations_mean, "%.0f") + " | " + md(r.wall_mean, "%.1f") + " | " +
-         (r.compared ? md(r.p_value, "%.3g") : "–") + " | " + (r.compared ? r.p_method : "–") + " | " +
-         (r.compared ? md(r.a12, "%.3f") : "–") + " |\n";
+         md(c.worst) + " | " + md(r.evaluations_mean, "%.0f") + " | " + (r.compared ? md(r.p_value, "%.3g") : "–") +
+         " | " + (r.compared ? r.p_method : "–") + " | " + (r.compared ? md(r.a12, "%.3f") : "–") + " |\n";
   }
   s += "\n## Table 4 style: cost and Joint-1 steady-state MAE of each run's best parameters\n\n";
   s += "| optimizer | best J | J mean ± std | Joint-1 MAE mean ± std (rad) |\n|---|---:|---:|---:|\n";
@@ -141,7 +138,8 @@ std::string study_summary_markdown(const std::vector<StudyRow>& rows, const std:
   if (ref) {
     s += "\n## " + reference + " relative to each optimiser\n\n";
     s += "Positive = " + reference + "'s cost is that much below the other optimiser's: (other − " + reference +
-         ") / other.\n\n| optimizer | best | median | mean | std ratio (" + reference + " / other) |\n"
+         ") / other.\n\n| optimizer | best | median | mean | std ratio (" + reference +
+         " / other) |\n"
          "|---|---:|---:|---:|---:|\n";
     for (const StudyRow& r : rows) {
       if (&r == ref) continue;
@@ -156,9 +154,11 @@ std::string study_summary_markdown(const std::vector<StudyRow>& rows, const std:
        "'s; `exact` = the exact null distribution of U (used when no two costs are equal and both samples have "
        "at most 50 runs), `normal` = the normal approximation with tie and continuity corrections (used "
        "otherwise). A12 (Vargha–Delaney) = P(cost of the optimiser > cost of " +
-       reference + ") + ½ P(equal): costs are minimised, so A12 > 0.5 means the optimiser tends to end with a "
+       reference +
+       ") + ½ P(equal): costs are minimised, so A12 > 0.5 means the optimiser tends to end with a "
        "HIGHER (worse) cost than " +
-       reference + ", A12 < 0.5 that it tends to beat it, 0.5 no tendency (|A12 − 0.5| ≥ 0.21 is a large effect "
+       reference +
+       ", A12 < 0.5 that it tends to beat it, 0.5 no tendency (|A12 − 0.5| ≥ 0.21 is a large effect "
        "by Vargha and Delaney's thresholds 0.56 / 0.64 / 0.71). Quantiles are type 7; std is the sample "
        "standard deviation.\n";
   return s;
@@ -240,8 +240,9 @@ std::vector<WeightRow> summarize_weight_sweep(const std::vector<WeightCase>& cas
 
 std::string weight_sweep_csv(const std::vector<WeightRow>& rows) {
   const std::size_t n = rows.empty() ? 0 : rows.front().mae_mean.size();
-  std::string s = "case,weight,factor,w_ss,w_tv,w_os,w_ts,runs,best_J_mean,mae1_mean,mae1_std,chatter_max_mean,"
-                  "chatter_max_std";
+  std::string s =
+      "case,weight,factor,w_ss,w_tv,w_os,w_ts,runs,best_J_mean,mae1_mean,mae1_std,chatter_max_mean,"
+      "chatter_max_std";
   for (std::size_t j = 1; j <= n; ++j) s += ",mae_j" + std::to_string(j);
   for (std::size_t j = 1; j <= n; ++j) s += ",chatter_j" + std::to_string(j);
   s += "\n";
@@ -263,7 +264,9 @@ std::string weight_sweep_markdown(const std::vector<WeightRow>& rows, const std:
        "Δ chattering |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   const WeightRow* base = rows.empty() ? nullptr : &rows.front();
   for (const WeightRow& r : rows) {
-    auto delta = [&](double v, double b) { return &r == base ? std::string("–") : md(100.0 * (v - b) / b, "%+.1f %%"); };
+    auto delta = [&](double v, double b) {
+      return &r == base ? std::string("–") : md(100.0 * (v - b) / b, "%+.1f %%");
+    };
     std::string mae = md(r.mae1_mean, "%.3e"), ch = md(r.chatter_max_mean, "%.4g");
     if (r.runs > 1) {
       mae += " ± " + md(r.mae1_std, "%.2e");
@@ -275,7 +278,7 @@ std::string weight_sweep_markdown(const std::vector<WeightRow>& rows, const std:
   }
   s += "\nΔ: change relative to the baseline (first row). MAE: joint-1 steady-state mean absolute error of the "
        "best parameters re-simulated; chattering: the largest over the joints of the steady-state peak-to-peak "
-       "of τ minus its moving average (SPEC §5). Per-joint values are in weights.csv. Costs of different cases "
+       "of τ minus its moving average (docs/method.md §5.3). Per-joint values in weights.csv. Costs of different cases "
        "are not comparable (the weights differ).\n";
   return s;
 }

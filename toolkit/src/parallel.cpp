@@ -1,6 +1,8 @@
 #include "armtune/toolkit/parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -16,8 +18,25 @@ std::size_t resolve_threads(std::size_t requested, std::size_t limit) {
   return std::clamp<std::size_t>(wanted, 1, std::max<std::size_t>(1, std::min(limit, kMaxThreads)));
 }
 
-ParallelRunner::ParallelRunner(std::size_t workers)
-    : ParallelRunner(workers, [](std::function<void()> body) { return std::thread(std::move(body)); }) {}
+namespace {
+
+// The fault hook of the command-line tests (pthread_create cannot be made to fail from a test):
+// ARMTUNE_FAULT_THREAD=N makes the N-th worker thread this process starts fail as a system out
+// of threads does (EAGAIN).
+std::thread start_worker(std::function<void()> body) {
+  static const long fail_at = [] {
+    const char* v = std::getenv("ARMTUNE_FAULT_THREAD");
+    return v ? std::atol(v) : 0L;
+  }();
+  static std::atomic<long> started{0};
+  if (fail_at > 0 && ++started == fail_at)
+    throw std::system_error(std::make_error_code(std::errc::resource_unavailable_try_again));
+  return std::thread(std::move(body));
+}
+
+}  // namespace
+
+ParallelRunner::ParallelRunner(std::size_t workers) : ParallelRunner(workers, start_worker) {}
 
 ParallelRunner::ParallelRunner(std::size_t workers, const ThreadStarter& start_thread) {
   if (workers < 1 || workers > kMaxThreads)
@@ -36,7 +55,7 @@ ParallelRunner::ParallelRunner(std::size_t workers, const ThreadStarter& start_t
       try {
         throw;
       } catch (const std::system_error& e) {
-        throw std::system_error(e.code(), what + e.what());
+        throw std::system_error(e.code(), what.substr(0, what.size() - 2));  // what() appends the code's text
       } catch (const std::exception& e) {
         throw std::system_error(std::make_error_code(std::errc::resource_unavailable_try_again), what + e.what());
       }

@@ -8,6 +8,7 @@
 #include "armtune/toolkit/readers/controller_reader.hpp"
 #include "armtune/toolkit/readers/params_file.hpp"
 #include "armtune/toolkit/readers/scenario_reader.hpp"
+#include "armtune/toolkit/parallel.hpp"
 
 namespace armtune {
 
@@ -116,6 +117,9 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
   x.metrics = read_metrics(root.child("metrics"), x.scenario);
   x.cost = read_cost(root.child("cost"));
   x.decimation = static_cast<int>(root.child("output").integer("decimation", 1, 1000000));
+  const ConfigNode limits = root.child("limits");
+  x.limits.max_threads = static_cast<std::size_t>(limits.integer("max_threads", 1, static_cast<long>(kMaxThreads)));
+  x.limits.memory_mb = limits.number("memory_mb", Range::closed(1.0, 1e9));
   read_controllers(root.child("controllers"), x);
   if (options.check_unknown) x.doc->check_unknown();
   return x;

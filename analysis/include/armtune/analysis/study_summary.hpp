@@ -1,4 +1,4 @@
-// The tables of the optimiser study and of the cost-weight sweep (SPEC §8): per-optimiser
+// The tables of the optimiser study and of the cost-weight sweep (method.md §8.4–§8.5): per-optimiser
 // summaries of the best costs with rank tests against a reference optimiser (the paper's
 // Table 4), per-case MAE / chattering of re-tuned parameters (Table 5), the median-and-IQR
 // bands of convergence curves (Fig. 14), and the seeds of the runs.
@@ -36,7 +36,6 @@ struct StudyRun {
   double best_cost = kMissing;     // best J found (finite)
   double mae1 = kMissing;          // joint-1 steady-state MAE of the best θ re-simulated, rad (NaN: none)
   double evaluations = 0.0;        // cost evaluations made
-  double wall_seconds = 0.0;       // wall time of the optimisation, s
 };
 struct StudySample {
   std::string optimizer;
@@ -49,7 +48,6 @@ struct StudyRow {
   double mae1_mean = kMissing;     // over the runs with a finite mae1; NaN if none
   double mae1_std = kMissing;      // sample std (n − 1); NaN if fewer than 2
   double evaluations_mean = 0.0;
-  double wall_mean = 0.0;          // s
   // Against the reference optimiser's best costs (absent for the reference itself or when the
   // reference is not in the study): Mann–Whitney U two-sided p (method "exact" without ties and
   // with both samples <= 50, else "normal" with tie and continuity corrections), and
@@ -66,8 +64,10 @@ struct StudyRow {
 std::vector<StudyRow> summarize_study(const std::vector<StudySample>& samples, const std::string& reference = "aspso");
 
 // summary.csv: optimizer,runs,best,median,mean,std,q1,q3,iqr,worst,mae1_mean,mae1_std,
-// evaluations_mean,wall_mean,p_value,p_method,a12 — numbers with 10 significant digits, NaN and
-// the fields of an uncompared row empty. Deterministic: the same rows give the same bytes.
+// evaluations_mean,p_value,p_method,a12 — numbers with 10 significant digits, NaN and the fields
+// of an uncompared row empty. Deterministic: the same rows give the same bytes. No timing field:
+// a resumed study (or one spread over shards or MPI ranks) gives the same bytes as one
+// uninterrupted process; each run's wall time stays in its record.json.
 std::string study_summary_csv(const std::vector<StudyRow>& rows);
 // summary.md: `context` (free text, e.g. config and budget) then the full table, a Table-4-like
 // table (mean ± std, best, Joint-1 MAE) and the reference's cost relative to each optimiser,

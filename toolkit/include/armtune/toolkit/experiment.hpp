@@ -19,6 +19,12 @@ namespace armtune {
 
 class ConfigDoc;  // armtune/config/document.hpp
 
+// [limits]: resource caps, checked before any work (docs/configuration.md, "Resource limits").
+struct Limits {
+  std::size_t max_threads = 1;  // cap on every thread count (flags and config keys; 0 = every core, capped)
+  double memory_mb = 0.0;       // cap on a command's estimated memory, MB (1e6 bytes)
+};
+
 struct Experiment {
   std::shared_ptr<ConfigDoc> doc;
   std::string config_path;
@@ -33,6 +39,7 @@ struct Experiment {
   CostSettings cost;
   int decimation = 1;
   std::uint64_t seed = 0;
+  Limits limits;
 
   const ControllerSpec& selected() const { return controllers.at(controller); }
   ClosedLoop make_loop() const;

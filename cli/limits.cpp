@@ -1,0 +1,56 @@
+#include "limits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "armtune/config/error.hpp"
+#include "armtune/config/format.hpp"
+
+namespace armtune::cli {
+
+namespace {
+
+std::string megabytes(double bytes) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.0f MB", std::ceil(bytes / 1e6));
+  return buf;
+}
+
+}  // namespace
+
+void check_threads(const Experiment& x, long threads, const std::string& what) {
+  if (threads < 0 || static_cast<std::size_t>(threads) <= x.limits.max_threads) return;
+  throw ConfigError(what + " = " + std::to_string(threads) + ": must be in [0, " +
+                    std::to_string(x.limits.max_threads) + "] (limits.max_threads of " + x.config_path +
+                    "; 0 = every core)");
+}
+
+double recorded_run_bytes(const Experiment& x) {
+  const double ticks = std::round(x.scenario.horizon / x.scenario.control_period);
+  const double n = x.nominal.dof();
+  const double rows = std::ceil(ticks / std::max(1, x.decimation));
+  double bytes = 8.0 * (2.0 * ticks * n + 6.0 * rows * n + rows);
+  const PracticalEffects& pe = x.scenario.practical;
+  if (pe.noise_q_std > 0.0 || pe.noise_dq_std > 0.0) bytes += 8.0 * ticks * 2.0 * n;
+  return bytes;
+}
+
+void check_memory(const Experiment& x, double bytes, const std::string& key, const std::string& detail) {
+  if (bytes <= x.limits.memory_mb * 1e6) return;
+  throw ConfigError(x.config_path + ": " + key + ": needs ~" + megabytes(bytes) + " (" + detail +
+                    "), above limits.memory_mb = " + format_g(x.limits.memory_mb, 10) + "; lower it or raise the cap");
+}
+
+void check_recorded_runs(const Experiment& x, std::size_t concurrent) {
+  const double ticks = std::round(x.scenario.horizon / x.scenario.control_period);
+  char detail[256];
+  std::snprintf(detail, sizeof detail,
+                "%zu recorded run(s) of %.4g control ticks x %d joints: full-rate error and torque, every %d-th "
+                "tick of 6 signals, 8 B a number",
+                concurrent, ticks, x.nominal.dof(), std::max(1, x.decimation));
+  check_memory(x, static_cast<double>(concurrent) * recorded_run_bytes(x),
+               "scenario.horizon = " + format_g(x.scenario.horizon, 10), detail);
+}
+
+}  // namespace armtune::cli
