@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "armtune/config/format.hpp"
+#include "armtune/toolkit/random_streams.hpp"
 
 namespace armtune {
 namespace {
@@ -243,7 +244,6 @@ BoundCheck check_bounds(double alpha, double delta, const BoundCheckSettings& s)
   // Random points and pairs: oddness, sign, Lipschitz inequality. Magnitudes log-uniform over
   // [1e-6 δ, 1e3 δ] so both pieces and the far tail are visited; pairs near and far.
   std::mt19937_64 rng(s.seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   auto random_x = [&] {
     const double mag = delta * std::pow(10.0, -6.0 + 9.0 * unit(rng));
     return unit(rng) < 0.5 ? -mag : mag;

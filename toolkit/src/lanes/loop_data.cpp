@@ -7,6 +7,7 @@
 
 #include "armtune/toolkit/cost_terms.hpp"
 #include "armtune/toolkit/lanes/lane_laws.hpp"
+#include "armtune/toolkit/random_streams.hpp"
 
 namespace armtune::lanes {
 
@@ -78,10 +79,9 @@ void LoopData::set_practical(const Scenario& scenario, const ArmModel& true_mode
   if (pe.noise_q_std > 0.0 || pe.noise_dq_std > 0.0) {
     // ClosedLoop's stream: seeded by the scenario, q then dq per joint, tick after tick; shared
     // by the lanes (it depends on the tick only).
-    std::mt19937_64 rng(scenario.noise_seed);
-    std::normal_distribution<double> normal(0.0, 1.0);
+    NormalStream normal(scenario.noise_seed);
     noise_.resize(static_cast<std::size_t>(view.ticks) * 2 * static_cast<std::size_t>(view.n));
-    for (double& v : noise_) v = normal(rng);
+    for (double& v : noise_) v = normal.next();
     view.noise = noise_.data();
   }
   view.max_abs_error = scenario.max_abs_error;
