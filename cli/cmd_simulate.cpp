@@ -1,8 +1,8 @@
 // armtune simulate: one closed-loop run of the configured scenario (issues 2–3).
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
-#include <thread>
 
 #include "armtune/toolkit/experiment.hpp"
 #include "armtune/toolkit/lanes/lane_batch.hpp"
@@ -36,24 +36,29 @@ const Experiment& chosen_experiment(const Loaded& l, const SimulateOptions& o) {
   return l.ensemble.member(k, l.x);
 }
 
-// J and the cost terms through the lane kernel — the bits a tuning run with lanes computed for
-// the same θ (docs/lanes.md) — on a second thread while the scalar path records the signals.
-struct LaneJ {
+// The run: through the lane kernel when it simulates this plant and law (lanes != 1) — one θ in
+// lane 0, recorded (LaneBatch::run_recorded), so J is the bits a tuning run computed for the same
+// θ (docs/lanes.md) and the signals, metrics and J come from one run — else the scalar path.
+struct SimulatePath {
   std::string target = "scalar";
   int lanes = 1;
-  RunResult result;
-  std::thread thread;
 };
 
-void start_lane_run(const Experiment& x, long lanes, LaneJ& out) {
-  if (lanes == 1 || !lanes::lanes_unsupported(x.plant, x.selected()).empty()) return;
-  lanes::LaneOptions options;
-  options.lanes = static_cast<int>(lanes);
-  auto batch = std::make_shared<lanes::LaneBatch>(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost,
-                                                  x.selected(), options);
-  out.target = batch->target_name();
-  out.lanes = batch->lanes();
-  out.thread = std::thread([&x, batch, &out] { out.result = lanes::run_all(*batch, {x.selected()}).front(); });
+RunResult run_once(const Experiment& x, long lanes, const std::function<void(double)>& progress, SimulatePath& path) {
+  if (lanes != 1 && lanes::lanes_unsupported(x.plant, x.selected()).empty()) {
+    lanes::LaneOptions options;
+    options.lanes = static_cast<int>(lanes);
+    lanes::LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, x.selected(), options);
+    path.target = batch.target_name();
+    path.lanes = batch.lanes();
+    return batch.run_recorded(x.selected(), x.decimation, progress);
+  }
+  ClosedLoop loop = x.make_loop();
+  RunOptions ro;
+  ro.record = true;
+  ro.decimation = x.decimation;
+  ro.progress = progress;
+  return loop.run(x.selected(), ro);
 }
 
 int run_simulate(const SimulateOptions& o) {
@@ -65,22 +70,12 @@ int run_simulate(const SimulateOptions& o) {
     override_lanes(t, o.lanes);
     lanes = t.lanes;
   }
-  LaneJ lane;
-  start_lane_run(x, lanes, lane);
-  ClosedLoop loop = x.make_loop();
-  RunOptions ro;
-  ro.record = true;
-  ro.decimation = x.decimation;
   const std::string law = law_to_string(x.controller), plant = plant_kind_to_string(x.plant.kind);
   Progress progress("simulate " + law + " on the " + plant + " plant, " +
                     std::to_string(x.scenario.horizon).substr(0, 5) + " s");
-  ro.progress = [&](double f) { progress.update(f); };
-  RunResult r = loop.run(x.selected(), ro);
-  if (lane.thread.joinable()) {
-    lane.thread.join();
-    r.J = lane.result.J;
-    r.cost = lane.result.cost;
-  }
+  SimulatePath path;
+  const RunResult r = run_once(
+      x, lanes, [&](double f) { progress.update(f); }, path);
   const double wall = progress.elapsed();
   progress.done(run_status_to_string(r.status));
 
@@ -92,7 +87,7 @@ int run_simulate(const SimulateOptions& o) {
   }
   rec["parameters"] = params_json(x.selected(), x.nominal.dof());
   rec.update(result_json(r));
-  rec["simd"] = {{"target", lane.target}, {"lanes", lane.lanes}};
+  rec["simd"] = {{"target", path.target}, {"lanes", path.lanes}};
   rec["wall_seconds"] = wall;
   rec["us_per_tick"] = r.ticks > 0 ? 1e6 * wall / static_cast<double>(r.ticks) : 0.0;
   write_file_atomic(o.out + "/timeseries.csv", timeseries_csv(r.trace));

@@ -1,8 +1,8 @@
 // Exactness of the lane-batched closed loop (toolkit/lanes, method.md §4): a θ's J and cost terms
 // carry the same bits whatever lane it runs in, whatever its neighbours, the lane count (2, 4,
 // 8, 16), the SIMD target (sse2, avx2, avx512), the thread count, refilling and its
-// early-termination bound; the tick loop does not allocate; and the kernel refuses what it does
-// not simulate.
+// early-termination bound; the tick loop does not allocate (a refill only a per-θ constant);
+// and the kernel refuses what it does not simulate.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -125,20 +125,37 @@ TEST(LanesExactness, RefillingKeepsTheLanesBusy) {
   EXPECT_LT(idle[1], idle[0]) << "refilling should waste fewer lane-ticks";
 }
 
-TEST(LanesExactness, TheTickLoopDoesNotAllocate) {
+// The tick loop (advance) never allocates. A refill (load of a freed lane) validates the θ and
+// designs its fractional filters, which allocates a fixed handful of blocks per θ — once per
+// evaluation of 10^4–10^5 ticks, never per tick; the test pins that it stays a per-θ constant.
+TEST(LanesExactness, TheTickLoopDoesNotAllocateAndARefillCostsAConstant) {
   const Experiment& x = experiment();
-  const std::vector<ControllerSpec> specs = random_specs(8, 3);
+  const std::vector<ControllerSpec> specs = random_specs(20, 3);
   for (lanes::SimdTarget target : lanes::supported_simd_targets()) {
     LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, specs.front(), on(target, 8));
-    for (int l = 0; l < batch.lanes(); ++l) batch.load(l, specs[static_cast<std::size_t>(l)]);
-    long allocations = 0;
+    std::size_t next = 0;
+    for (int l = 0; l < batch.lanes(); ++l) batch.load(l, specs[next++], 40.0);  // bounded: early stops
+    long tick_allocations = 0;
+    std::vector<long> per_refill;
     while (batch.busy_lanes() > 0) {
       test::AllocationCount count;
       const std::vector<int>& done = batch.advance();
-      allocations += count.stop();
-      for (int lane : done) batch.take(lane);
+      tick_allocations += count.stop();
+      for (int lane : done) {
+        batch.take(lane);  // the result (its reason string) is the caller's
+        if (next < specs.size()) {
+          test::AllocationCount refill;
+          batch.load(lane, specs[next++], 40.0);
+          per_refill.push_back(refill.stop());
+        }
+      }
     }
-    EXPECT_EQ(allocations, 0) << lanes::simd_target_name(target);
+    EXPECT_EQ(tick_allocations, 0) << lanes::simd_target_name(target);
+    ASSERT_EQ(per_refill.size(), specs.size() - static_cast<std::size_t>(batch.lanes())) << "refills";
+    for (long a : per_refill) {
+      EXPECT_EQ(a, per_refill.front()) << "a refill's allocations depend on nothing but the law's shape";
+      EXPECT_LE(a, 64);
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "armtune/config/enum_names.hpp"
+#include "armtune/toolkit/random_streams.hpp"
 
 namespace armtune {
 
@@ -65,6 +66,15 @@ bool ClosedLoop::out_of_bounds(const Eigen::VectorXd& q, const Eigen::VectorXd& 
   return false;
 }
 
+std::vector<JointMetrics> trace_metrics(const Trace& trace, double t_stop, const MetricsSettings& settings,
+                                        const Eigen::VectorXd& effort_limit) {
+  MetricsSettings ms = settings;
+  ms.impact_times.clear();
+  for (double ti : settings.impact_times)
+    if (ti < t_stop) ms.impact_times.push_back(ti);
+  return compute_metrics(SignalView(trace.dt, trace.e_full, trace.tau_full, effort_limit), ms);
+}
+
 RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options) {
   const int n = nominal_.dof();
   const double Tc = scenario_.control_period;
@@ -88,8 +98,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   controller->reset();
   accumulator_.reset(scenario_.initial_error, 0.0);
   delay_line_.setZero();
-  std::mt19937_64 noise_rng(scenario_.noise_seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  NormalStream normal(scenario_.noise_seed);
   const PracticalEffects& pe = scenario_.practical;
   const int delay = pe.delay_ticks;
   const Eigen::VectorXd rate_bound = scenario_.max_rate_factor * true_.velocity_limit;
@@ -107,8 +116,8 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     dq_meas_ = dq;
     if (pe.noise_q_std > 0.0 || pe.noise_dq_std > 0.0) {
       for (int i = 0; i < n; ++i) {
-        q_meas_[i] += pe.noise_q_std * normal(noise_rng);
-        dq_meas_[i] += pe.noise_dq_std * normal(noise_rng);
+        q_meas_[i] += pe.noise_q_std * normal.next();
+        dq_meas_[i] += pe.noise_dq_std * normal.next();
       }
     }
     controller->compute(t, q_meas_, dq_meas_, q_d_, dq_d_, ddq_d_, tau_cmd_);
@@ -192,13 +201,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
       r.trace.e_full.conservativeResize(r.ticks, n);
       r.trace.tau_full.conservativeResize(r.ticks, n);
     }
-    if (r.ticks > 0) {
-      MetricsSettings ms = metrics_;
-      ms.impact_times.clear();
-      for (double ti : metrics_.impact_times)
-        if (ti < r.t_stop) ms.impact_times.push_back(ti);
-      r.metrics = compute_metrics(SignalView(Tc, r.trace.e_full, r.trace.tau_full, true_.effort_limit), ms);
-    }
+    if (r.ticks > 0) r.metrics = trace_metrics(r.trace, r.t_stop, metrics_, true_.effort_limit);
   }
   return r;
 }

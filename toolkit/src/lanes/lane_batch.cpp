@@ -2,6 +2,7 @@
 // loop_data.cpp, the per-tick work in the per-target kernels (loop_impl.hpp).
 #include "armtune/toolkit/lanes/lane_batch.hpp"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <sstream>
@@ -30,6 +31,8 @@ struct LaneBatch::Impl {
   template <class... Args>
   explicit Impl(Args&&... args) : data(std::forward<Args>(args)...) {}
   LoopData data;
+  MetricsSettings metrics;       // for run_recorded's metrics
+  Eigen::VectorXd effort_limit;  // of the true model
   const LoopKernels* kernels = nullptr;
   int width = 0;
   std::vector<std::unique_ptr<Group>> groups;
@@ -50,6 +53,8 @@ LaneBatch::LaneBatch(const ArmModel& nominal, const ArmModel& true_model, const 
   impl_ =
       std::make_unique<Impl>(nominal, true_model, scenario, plant, metrics, cost, prototype, options.bound_check_ticks);
   Impl& I = *impl_;
+  I.metrics = metrics;
+  I.effort_limit = true_model.effort_limit;
   I.kernels = &for_target(target_, kLoopSse2, kLoopAvx2, kLoopAvx512);
   I.width = I.kernels->width;
   const LoopView& L = I.data.view;
@@ -179,6 +184,57 @@ RunResult LaneBatch::take(int lane) {
     throw std::logic_error("LaneBatch::take: lane " + std::to_string(lane) + " has no result");
   impl_->has_result[static_cast<std::size_t>(lane)] = 0;
   return impl_->result_of(impl_->ended[static_cast<std::size_t>(lane)]);
+}
+
+RunResult LaneBatch::run_recorded(const ControllerSpec& spec, int decimation,
+                                  const std::function<void(double)>& progress) {
+  if (busy_lanes() > 0) throw std::logic_error("LaneBatch::run_recorded: the batch is busy");
+  Impl& I = *impl_;
+  const LoopView& L = I.data.view;
+  const Eigen::Index n = L.n, ticks = L.ticks;
+  const long dec = std::max(1, decimation);
+  const Eigen::Index rows = (ticks + dec - 1) / dec;
+  Trace tr;
+  tr.dt = L.period;
+  tr.e_full.resize(ticks, n);
+  tr.tau_full.resize(ticks, n);
+  tr.t.resize(static_cast<std::size_t>(rows));
+  for (SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau}) m->resize(rows, n);
+  if (law_has_surface(spec.law())) tr.s.resize(rows, n);
+  LaneRecorder rec;
+  rec.decimation = dec;
+  rec.e_full = tr.e_full.data();
+  rec.tau_full = tr.tau_full.data();
+  rec.t = tr.t.data();
+  rec.q = tr.q.data();
+  rec.dq = tr.dq.data();
+  rec.q_ref = tr.q_ref.data();
+  rec.e = tr.e.data();
+  rec.tau = tr.tau.data();
+  rec.s = tr.s.rows() > 0 ? tr.s.data() : nullptr;
+  load(0, spec);
+  Group& g = I.group_of(0);
+  g.view.recorder = &rec;
+  const long chunk = std::max<long>(1, ticks / 100);  // progress every 1 %, as ClosedLoop::run
+  while (g.stop[0].kind == kRunning) {
+    if (progress) progress(static_cast<double>(g.tick[0]) / static_cast<double>(ticks));
+    const long before = g.group_tick;
+    I.kernels->run(L, g.view, chunk);
+    lane_ticks_ += (g.group_tick - before) * I.width;
+    busy_lane_ticks_ += g.group_tick - before;
+  }
+  g.view.recorder = nullptr;
+  I.capture(0);
+  RunResult r = take(0);
+  tr.rows = rec.rows;
+  tr.t.resize(static_cast<std::size_t>(rec.rows));
+  for (SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau}) m->conservativeResize(rec.rows, n);
+  if (tr.s.rows() > 0) tr.s.conservativeResize(rec.rows, n);
+  tr.e_full.conservativeResize(r.ticks, n);
+  tr.tau_full.conservativeResize(r.ticks, n);
+  r.trace = std::move(tr);
+  if (r.ticks > 0) r.metrics = trace_metrics(r.trace, r.t_stop, I.metrics, I.effort_limit);
+  return r;
 }
 
 std::string lanes_unsupported(const PlantSettings& plant, const ControllerSpec& spec) {

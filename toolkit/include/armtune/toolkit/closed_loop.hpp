@@ -83,6 +83,11 @@ struct RunResult {
   bool diverged() const { return status == RunStatus::diverged; }
 };
 
+// The per-joint metrics of a recorded run (method.md §5) from its full-rate e and τ, with the
+// impacts before t_stop only — the one definition for ClosedLoop and the lane kernel's recorder.
+std::vector<JointMetrics> trace_metrics(const Trace& trace, double t_stop, const MetricsSettings& settings,
+                                        const Eigen::VectorXd& effort_limit);
+
 // One closed loop: owns the plant (built once) and reuses it for every run. Not thread-safe:
 // give each thread its own ClosedLoop.
 class ClosedLoop {

@@ -21,6 +21,7 @@
 // or run_all() below. The ODE plant and the Grünwald–Letnikov integral stay on the scalar path.
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -73,6 +74,12 @@ class LaneBatch {
   // The result of an ended lane (status, reason, t_stop, ticks, J, cost; no metrics or trace);
   // the lane becomes idle. Throws std::logic_error when it has none.
   RunResult take(int lane);
+
+  // One run of `spec` in lane 0 with its signals recorded as ClosedLoop::run records them
+  // (RunOptions::record, every `decimation`-th tick; metrics from the full-rate e and τ): what
+  // `armtune simulate` writes, with the J a tuning run computed for the same θ. Needs an idle
+  // batch (throws std::logic_error otherwise). `progress` (may be empty) gets the fraction done.
+  RunResult run_recorded(const ControllerSpec& spec, int decimation, const std::function<void(double)>& progress = {});
 
   // Lane-ticks simulated (every lane of every vector that ran) and those of running lanes: the
   // idle fraction is 1 − busy/simulated.

@@ -93,6 +93,17 @@ struct LoopView {
 };
 
 // One vector of lanes (pointers into a LaneBatch): slots of `width` doubles unless noted.
+// The signals of one lane as ClosedLoop records them (RunOptions::record, closed_loop.hpp): e and
+// the applied τ every tick (ticks × n, for the metrics), the state, reference, error, τ and
+// surface every `decimation` ticks (rows × n; s null without a surface), row-major.
+struct LaneRecorder {
+  int lane = 0;  // within its vector
+  long decimation = 1;
+  double *e_full = nullptr, *tau_full = nullptr;
+  double *t = nullptr, *q = nullptr, *dq = nullptr, *q_ref = nullptr, *e = nullptr, *tau = nullptr, *s = nullptr;
+  long rows = 0;  // decimated rows written
+};
+
 struct GroupView {
   double* params = nullptr;                                                             // LawLayout::slots
   double *q = nullptr, *dq = nullptr, *q_meas = nullptr, *dq_meas = nullptr;            // n
@@ -116,6 +127,7 @@ struct GroupView {
   int* loaded = nullptr;       // 1 while the lane's result is wanted
   StopRecord* stop = nullptr;  // set when a loaded lane stops
   long* group_tick = nullptr;  // one counter: ticks this vector has run (the delay line's clock)
+  LaneRecorder* recorder = nullptr;  // set while one lane of the vector is recorded (simulate)
 };
 
 // Loads the derived coefficients of lane `lane` from its raw parameters and starts it at t = 0.

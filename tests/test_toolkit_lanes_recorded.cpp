@@ -1,0 +1,105 @@
+// LaneBatch::run_recorded — what `armtune simulate` runs — against the scalar ClosedLoop recording
+// the same run (RunOptions::record): the same rows, times and stop, every recorded signal and every
+// per-joint metric within rounding of the scalar path, and J the very bits of an unrecorded lane
+// run of the same θ (what a tuning run computed), for every law, a run stopped by a state bound,
+// and a decimation that does not divide the ticks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "armtune/toolkit/laws.hpp"
+#include "lanes_support.hpp"
+
+namespace armtune {
+namespace {
+
+using test::load_short;
+using test::rel_diff;
+
+// Largest |a − b| / max(1, |b|) over two signal matrices of the same shape.
+double worst(const SampleMatrix& a, const SampleMatrix& b) {
+  EXPECT_EQ(a.rows(), b.rows());
+  EXPECT_EQ(a.cols(), b.cols());
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return INFINITY;
+  double w = 0.0;
+  for (Eigen::Index r = 0; r < a.rows(); ++r)
+    for (Eigen::Index c = 0; c < a.cols(); ++c) w = std::max(w, rel_diff(a(r, c), b(r, c)));
+  return w;
+}
+
+RunResult scalar_recorded(const Experiment& x, const ControllerSpec& spec, int decimation) {
+  ClosedLoop loop(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost);
+  RunOptions options;
+  options.record = true;
+  options.decimation = decimation;
+  return loop.run(spec, options);
+}
+
+void expect_recorded_agrees(const Experiment& x, const ControllerSpec& spec, int decimation, double tol) {
+  lanes::LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, spec);
+  double progress_seen = -1.0;
+  const RunResult lane = batch.run_recorded(spec, decimation, [&](double f) {
+    EXPECT_GE(f, progress_seen);
+    progress_seen = f;
+  });
+  EXPECT_GE(progress_seen, 0.0) << "progress was never reported";
+  const RunResult unrecorded = test::lane_runs(x, {spec}).front();
+  EXPECT_EQ(lane.J, unrecorded.J) << "recording must not change the bits";
+  EXPECT_EQ(lane.ticks, unrecorded.ticks);
+  EXPECT_EQ(batch.busy_lanes(), 0);
+
+  const RunResult scalar = scalar_recorded(x, spec, decimation);
+  test::expect_agrees(lane, scalar);
+  const Trace &a = lane.trace, &b = scalar.trace;
+  ASSERT_EQ(a.rows, b.rows);
+  ASSERT_GT(a.rows, 0);
+  ASSERT_EQ(a.t.size(), static_cast<std::size_t>(a.rows));
+  for (Eigen::Index r = 0; r < a.rows; ++r)
+    ASSERT_EQ(a.t[static_cast<std::size_t>(r)], b.t[static_cast<std::size_t>(r)]);
+  EXPECT_EQ(a.dt, b.dt);
+  EXPECT_LE(worst(a.e_full, b.e_full), tol) << "e";
+  EXPECT_LE(worst(a.tau_full, b.tau_full), tol) << "tau";
+  const auto head = [&](const SampleMatrix& m) -> SampleMatrix { return m.topRows(a.rows); };
+  EXPECT_LE(worst(head(a.q), head(b.q)), tol) << "q";
+  EXPECT_LE(worst(head(a.dq), head(b.dq)), tol) << "dq";
+  EXPECT_LE(worst(head(a.q_ref), head(b.q_ref)), 1e-15) << "q_ref: the same formula, the lanes' sin";
+  EXPECT_LE(worst(head(a.e), head(b.e)), tol) << "decimated e";
+  EXPECT_LE(worst(head(a.tau), head(b.tau)), tol) << "decimated tau";
+  EXPECT_EQ(a.s.rows() > 0, b.s.rows() > 0);
+  if (b.s.rows() > 0) {
+    EXPECT_LE(worst(head(a.s), head(b.s)), tol) << "s";
+  }
+  ASSERT_EQ(lane.metrics.size(), scalar.metrics.size());
+  for (std::size_t i = 0; i < lane.metrics.size(); ++i) {
+    const JointMetrics &m = lane.metrics[i], &s = scalar.metrics[i];
+    EXPECT_LE(rel_diff(m.mae_ss, s.mae_ss), tol) << "joint " << i + 1;
+    EXPECT_LE(rel_diff(m.max_abs_e, s.max_abs_e), tol) << "joint " << i + 1;
+    EXPECT_LE(rel_diff(m.chatter_pp, s.chatter_pp), 1e3 * tol) << "joint " << i + 1;
+    EXPECT_LE(rel_diff(m.torque_tv, s.torque_tv), tol) << "joint " << i + 1;
+    EXPECT_LE(rel_diff(m.max_abs_tau, s.max_abs_tau), tol) << "joint " << i + 1;
+    EXPECT_EQ(m.saturated_time, s.saturated_time) << "joint " << i + 1;
+  }
+}
+
+TEST(LanesRecorded, EveryLawAgreesWithTheScalarRecording) {
+  const Experiment x =
+      load_short("paper.toml", 0.3, {"scenario.impact=[{time=0.1, amplitude=[5,5,2,0.2,0.2,0.05], duration=0.0}]"});
+  for (Law law : all_laws()) {
+    SCOPED_TRACE(law_to_string(law));
+    expect_recorded_agrees(x, x.controllers.at(law), 7, 1e-8);
+  }
+}
+
+TEST(LanesRecorded, ARunStoppedByAStateBound) {
+  // A gain far too high for the sampled loop: the state leaves its bounds within the horizon.
+  Experiment x = load_short("paper.toml", 0.3);
+  ControllerSpec spec = x.controllers.at(Law::computed_torque);
+  std::get<ComputedTorqueParams>(spec.params).kp *= 1e6;
+  const RunResult scalar = scalar_recorded(x, spec, 10);
+  ASSERT_TRUE(scalar.diverged()) << "the case must diverge to test a stopped recording";
+  ASSERT_LT(scalar.ticks, 3000);
+  expect_recorded_agrees(x, spec, 10, 1e-8);
+}
+
+}  // namespace
+}  // namespace armtune
