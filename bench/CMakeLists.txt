@@ -2,6 +2,7 @@
 #   armtune_bench        dynamics, plant steps, closed loop, peers (raw ODE, MuJoCo when found),
 #                        tuning-cost throughput on the thread pool
 #   armtune_bench_optim  optimiser overhead per evaluation (pagmo2's pso when found)
+#   armtune_mujoco_process  a whole MuJoCo RK4 process, the peer of a whole `armtune simulate`
 # Peers are optional: MuJoCo (Debian's CMake package names a missing include directory, so the
 # header and library are found directly) and pagmo2.
 find_package(benchmark REQUIRED)
@@ -41,6 +42,10 @@ if(ARMTUNE_BENCH_MUJOCO)
   target_compile_definitions(armtune_bench PRIVATE ARMTUNE_BENCH_HAVE_MUJOCO)
   target_include_directories(armtune_bench SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
   target_link_libraries(armtune_bench PRIVATE ${MUJOCO_LIBRARY})
+  # The whole-process peer of `armtune simulate` (MuJoCo only: no armtune code in it).
+  add_executable(armtune_mujoco_process mujoco_process.cpp)
+  target_include_directories(armtune_mujoco_process SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(armtune_mujoco_process PRIVATE ${MUJOCO_LIBRARY} armtune_warnings)
 endif()
 
 add_executable(armtune_bench_optim bench_optim.cpp)
