@@ -103,15 +103,20 @@ inline bool agrees(const RunResult& lane, const RunResult& scalar, double tol = 
 }
 
 // The scenario's own conditioning for `spec`: the largest relative change of the scalar path's J
-// or cost.J when one entry of e(0) moves by one ulp either way.
+// or cost.J when one entry of the initial state q(0) = q_d(0) + e(0) moves by one ulp either way
+// (an ulp of e(0) alone is often below q(0)'s resolution and would change nothing).
 inline double scalar_spread(const Experiment& x, const ControllerSpec& spec,
                             double bound = std::numeric_limits<double>::infinity()) {
   const RunResult r = scalar_run(x, spec, bound);
+  const Eigen::Index n = x.scenario.initial_error.size();
+  Eigen::VectorXd qd(n), dqd(n), ddqd(n);
+  x.scenario.reference.evaluate(0.0, qd, dqd, ddqd);
   double spread = 0.0;
-  for (Eigen::Index i = 0; i < x.scenario.initial_error.size(); ++i)
+  for (Eigen::Index i = 0; i < n; ++i)
     for (double dir : {-1.0, 1.0}) {
       Experiment y = x;
-      y.scenario.initial_error[i] = std::nextafter(x.scenario.initial_error[i], dir * 1e9);
+      const double q0 = std::abs(qd[i]) + std::abs(x.scenario.initial_error[i]);
+      y.scenario.initial_error[i] += dir * (std::nextafter(q0, 1e300) - q0);
       const RunResult p = scalar_run(y, spec, bound);
       spread = std::max({spread, rel_diff(p.J, r.J), rel_diff(p.cost.J, r.cost.J)});
     }

@@ -25,25 +25,35 @@ void expect_every_law_agrees(const Experiment& x) {
   }
 }
 
-// The paper scenario's loads and gains on a random placed arm of n links.
-Experiment placed_arm_experiment(int n, unsigned seed) {
+// The paper scenario's loads and gains on a random placed arm of n links, friction smoothed over
+// `smoothing` rad/s.
+Experiment placed_arm_experiment(int n, unsigned seed, double smoothing) {
   Experiment x = test::on_arm(load_short("paper.toml", 0.2), test::random_placed_arm(n, seed), 1.1, 0.95);
-  // These links are light: with the default 1e-3 rad/s friction smoothing, friction and the
-  // disturbance together made the batched and the scalar J of some arms differ by 4e-8 (1e-16
-  // with either alone, the dynamics agreeing to 1e-12 in test_plants_lane_dynamics): stiff stick
-  // phases amplify an ulp of tanh. Smoother friction keeps the test about the placements.
-  x.true_model.friction.smoothing = 1e-2;
+  x.true_model.friction.smoothing = smoothing;
   x.scenario.loads.disturbance.impacts.clear();
   x.metrics.impact_times = x.scenario.impact_times();
   return x;
 }
 
+// These links are light: with friction smoothed over 1e-3 rad/s (FrictionModel's default; the
+// shipped UR3 uses 1e-2), friction and the
+// disturbance together make stiff stick phases in which one ulp of the initial state q(0) moves
+// the scalar path's own J by 1e-10 to 2.5e-4 — the batched and scalar J then differ by less than
+// that spread (4e-8 at n = 1), as two correct implementations rounding differently must. With
+// smoother friction the loops are well conditioned and the placements are held to 1e-9.
 TEST(LanesArms, RandomPlacedArmsOfOneToSevenLinks) {
   for (int n : {1, 2, 3, 5, 6, 7})
     for (unsigned seed : {3u, 11u}) {
       SCOPED_TRACE("n = " + std::to_string(n) + ", seed " + std::to_string(seed));
-      expect_every_law_agrees(placed_arm_experiment(n, seed));
+      expect_every_law_agrees(placed_arm_experiment(n, seed, 1e-2));
     }
+}
+
+TEST(LanesArms, DefaultFrictionWithinTheScenariosOwnSpread) {
+  for (int n : {1, 3, 6}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    expect_every_law_agrees(placed_arm_experiment(n, 3u, 1e-3));
+  }
 }
 
 TEST(LanesArms, Ur3FromItsUrdf) {
