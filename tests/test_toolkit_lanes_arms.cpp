@@ -36,9 +36,8 @@ Experiment placed_arm_experiment(int n, unsigned seed, double smoothing) {
 }
 
 // These links are light: with friction smoothed over 1e-3 rad/s (FrictionModel's default; the
-// shipped UR3 uses 1e-2), friction and the
-// disturbance together make stiff stick phases in which one ulp of the initial state q(0) moves
-// the scalar path's own J by 1e-10 to 2.5e-4 — the batched and scalar J then differ by less than
+// shipped UR3 uses 1e-2), friction and the disturbance together make stiff stick phases in which
+// one ulp of the initial state q(0) moves the scalar path's own J by 1e-10 to 2.5e-4 — the batched and scalar J then differ by less than
 // that spread (4e-8 at n = 1), as two correct implementations rounding differently must. With
 // smoother friction the loops are well conditioned and the placements are held to 1e-9.
 TEST(LanesArms, RandomPlacedArmsOfOneToSevenLinks) {
