@@ -29,9 +29,10 @@ def measure(raw, bin_dir, reps):
     armtune = os.path.join(bin_dir, "armtune")
     mujoco = os.path.join(bin_dir, "armtune_mujoco_process")
     tmp = tempfile.mkdtemp(prefix="armtune-bench-")
-    model = os.path.join(tmp, "ur3.xml")
-    subprocess.run([armtune, "export-mjcf", "--arm", "configs/arms/ur3.toml", "--timestep", "1e-4",
-                    "--integrator", "rk4", "--out", model], check=True, stdout=subprocess.DEVNULL)
+    model, full = os.path.join(tmp, "ur3-bare.xml"), os.path.join(tmp, "ur3-full.xml")
+    export = [armtune, "export-mjcf", "--arm", "configs/arms/ur3.toml", "--timestep", "1e-4", "--integrator", "rk4"]
+    subprocess.run(export + ["--bare", "--out", model], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(export + ["--out", full], check=True, stdout=subprocess.DEVNULL)
     paper = ["--config", "configs/paper.toml", "--plant", "analytic"]
     short = [armtune, "tune", *paper, "--threads", "1", "--budget", "120", "--set", "scenario.horizon=5",
              "--set", "metrics.t_ss=2"]
@@ -40,6 +41,7 @@ def measure(raw, bin_dir, reps):
         "simulate_lanes1": [armtune, "simulate", *paper, "--lanes", "1", "--out", os.path.join(tmp, "sim1")],
         "mujoco_rk4": [mujoco, model, os.path.join(tmp, "mujoco.csv")],
         "mujoco_rk4_no_output": [mujoco, model, os.path.join(tmp, "mujoco.csv"), "--no-output"],
+        "mujoco_rk4_full": [mujoco, full, os.path.join(tmp, "mujoco.csv")],
         "tune_short": short + ["--out", os.path.join(tmp, "tune_short")],
         "tune_short_lanes1": short + ["--lanes", "1", "--out", os.path.join(tmp, "tune_short1")],
     }
@@ -74,29 +76,40 @@ def processes_section(raw, w):
       "CPU (user + sys) seconds. *simulate*: `armtune simulate --config configs/paper.toml --plant analytic` (20 s, "
       "200 000 ticks, writing `timeseries.csv` at 1 ms and `record.json`) through the lane kernel's recorded run; "
       "*--lanes 1* the scalar path. *MuJoCo RK4*: `bench/mujoco_process.cpp`, a plain MuJoCo program on the same "
-      "UR3 (`armtune export-mjcf --timestep 1e-4 --integrator rk4`) for 20 s with a PD + bias-force law, logging "
-      "the same signals at 1 ms with fprintf (and without any output). *tune, short*: 120 evaluations of a 5 s "
+      "UR3 for 20 s with a PD + bias-force law, logging the same signals at 1 ms with fprintf (and without any "
+      "output); *bare* is `armtune export-mjcf --bare --timestep 1e-4 --integrator rk4` (bodies, joints and "
+      "inertials: the rigid-body dynamics alone, the model of the per-step peer rows above), *full* the default "
+      "export (joint damping and frictionloss — MuJoCo's friction is a constraint —, ranges, motors, collision "
+      "boxes), which is what a MuJoCo user simulating this arm with friction gets. *tune, short*: 120 evaluations of a 5 s "
       "horizon on one thread, the batched kernel against `--lanes 1`.")
     w("")
-    w("| process | wall s | CPU s | ÷ MuJoCo RK4 process (wall) |")
-    w("|---|---|---|---|")
+    w("| process | wall s | CPU s | ÷ MuJoCo RK4 bare, logging (wall) | (CPU) |")
+    w("|---|---|---|---|---|")
     mj = med("mujoco_rk4")
     labels = [("simulate", "armtune simulate"), ("simulate_lanes1", "armtune simulate --lanes 1"),
-              ("mujoco_rk4", "MuJoCo RK4, logging"), ("mujoco_rk4_no_output", "MuJoCo RK4, no output"),
+              ("mujoco_rk4", "MuJoCo RK4, bare model, logging"),
+              ("mujoco_rk4_no_output", "MuJoCo RK4, bare model, no output"),
+              ("mujoco_rk4_full", "MuJoCo RK4, full export, logging"),
               ("tune_short", "armtune tune, short"), ("tune_short_lanes1", "armtune tune, short, --lanes 1"),
               ("tune_paper", "armtune tune, paper budget (1860 evaluations, 2 threads)")]
     for name, label in labels:
         if name not in res:
             continue
-        ratio = f"{med(name) / mj:.3f}" if mj and name.startswith(("simulate", "mujoco")) else ""
-        w(f"| {label} | {med(name):.3f} | {med(name, 'cpu'):.3f} | {ratio} |")
+        peer = mj and name.startswith(("simulate", "mujoco"))
+        ratio = f"{med(name) / mj:.3f}" if peer else ""
+        cpu_ratio = f"{med(name, 'cpu') / med('mujoco_rk4', 'cpu'):.3f}" if peer else ""
+        w(f"| {label} | {med(name):.3f} | {med(name, 'cpu'):.3f} | {ratio} | {cpu_ratio} |")
     w("")
     targets = []
     if mj:
-        targets.append(("whole `armtune simulate` process ≤ 0.35× a whole MuJoCo RK4 process (wall)",
+        targets.append(("whole `armtune simulate` process ≤ 0.35× a whole MuJoCo RK4 process (bare model, wall)",
                         med("simulate") / mj, 0.35, "le", "×"))
+        targets.append(("the same in CPU seconds", med("simulate", "cpu") / med("mujoco_rk4", "cpu"), 0.35, "le", "×"))
         targets.append(("the same against MuJoCo without output", med("simulate") / med("mujoco_rk4_no_output"),
                         0.35, "le", "×"))
+        if "mujoco_rk4_full" in res:
+            targets.append(("the same against MuJoCo's full export (friction as constraints, geoms)",
+                            med("simulate") / med("mujoco_rk4_full"), 0.35, "le", "×"))
     if "tune_short" in res:
         targets.append(("tune, batched vs --lanes 1 (CPU)", med("tune_short_lanes1", "cpu") / med("tune_short", "cpu"),
                         3.0, "ge", "×"))
