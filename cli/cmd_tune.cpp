@@ -1,6 +1,9 @@
 // armtune tune: tune the law's parameters with ASPSO, PSO or an NLopt global method (issue 4).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -13,6 +16,7 @@
 #include "progress.hpp"
 #include "progress_log.hpp"
 #include "tune_outputs.hpp"
+#include "tune_session.hpp"
 
 namespace armtune::cli {
 
@@ -27,24 +31,57 @@ struct TuneOptions {
   long lanes = -1;
   std::string out = "out/tune";
   bool plots = false;
+  std::string resume;              // --resume D
+  std::vector<std::string> given;  // the options given on the command line
 };
 
-int run_tune(const TuneOptions& o) {
+// --resume D: the run's own options from D's checkpoint; only --threads and --lanes may change.
+TuneInvocation resolve_invocation(TuneOptions& o, std::optional<TuneCheckpoint>& cp) {
+  if (o.resume.empty()) {
+    if (o.x.config.empty()) throw ConfigError("--config: required (or --resume D to continue an interrupted tune)");
+    return {std::filesystem::current_path().string(), o.x, o.optimizer, o.seed, o.budget, o.threads, o.lanes, o.plots};
+  }
+  for (const std::string& f : o.given)
+    if (f != "--resume" && f != "--threads" && f != "--lanes")
+      throw ConfigError(f + ": not with --resume (the run's options are read from " + o.resume +
+                        "/checkpoint; only --threads and --lanes may change)");
+  cp = read_tune_checkpoint(o.resume);
+  TuneInvocation inv = cp->invocation;
+  auto given = [&](const char* f) { return std::find(o.given.begin(), o.given.end(), f) != o.given.end(); };
+  if (given("--threads")) inv.threads = o.threads;
+  if (given("--lanes")) inv.lanes = o.lanes;
+  o.x = inv.x;
+  o.optimizer = inv.optimizer;
+  o.seed = inv.seed;
+  o.budget = inv.budget;
+  o.threads = inv.threads;
+  o.lanes = inv.lanes;
+  o.plots = inv.plots;
+  o.out = o.resume;
+  return inv;
+}
+
+int run_tune(TuneOptions o) {
+  std::optional<TuneCheckpoint> cp;
+  const TuneInvocation inv = resolve_invocation(o, cp);
   Loaded l = load_config(o.x);
   if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune tune needs a [tuning] table)");
   TuningConfig& t = *l.tuning;
   override_tuning(t, o.optimizer, o.budget, o.threads);
   override_lanes(t, o.lanes);
   const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : l.x.seed;
-  ProgressLog live(o.out + "/progress.jsonl");
-  const TuneResult res = tune(l.x, t, seed, /*progress=*/true, "", {&l.ensemble, live.observer()});
+  TuneSession session(o.out, inv, tune_fingerprint(l, t, seed), t, cp ? &*cp : nullptr);
+  const TuneResult res = tune(l.x, t, seed, /*progress=*/true, "", session.hooks(&l.ensemble));
 
   const std::string params = best_params_toml(l.x, t, res, seed);
   write_file_atomic(o.out + "/best_params.toml", params);
   write_file_atomic(o.out + "/convergence.csv", convergence_csv(res.opt.log));
   nlohmann::json rec = tune_record(l.x, t, res, seed);
   rec["command"] = "tune";
+  session.annotate(rec, res);
   write_file_atomic(o.out + "/record.json", rec.dump(2) + "\n");
+  if (TuneSession::interrupted(res)) return session.finish(res);
+  session.finish(res);
 
   std::printf("%s on the %s plant, seed %llu: best J = %.10g after %zu evaluations (%s), %.1f s wall\n",
               t.optimizer.c_str(), plant_kind_to_string(l.x.plant.kind), static_cast<unsigned long long>(seed),
@@ -85,7 +122,11 @@ int run_tune(const TuneOptions& o) {
 void register_tune(Registry& r) {
   auto o = std::make_shared<TuneOptions>();
   CLI::App* sub = r.app->add_subcommand("tune", "Tune the controller's parameters ([tuning] of the config)");
-  sub->add_option("--config", o->x.config, "Experiment config with a [tuning] table")->required();
+  sub->add_option("--config", o->x.config, "Experiment config with a [tuning] table (required unless --resume)");
+  sub->add_option("--resume", o->resume,
+                  "Continue the interrupted tune whose --out is D, from its checkpoint (docs/cli.md); "
+                  "only --threads and --lanes may be given with it")
+      ->type_name("D");
   sub->add_option("--optimizer", o->optimizer,
                   "aspso | pso | nlopt:GN_DIRECT_L | nlopt:GN_CRS2_LM | nlopt:GN_ISRES | nlopt:GN_ESCH | "
                   "nlopt:GN_MLSL_LDS (default: tuning.optimizer)");
@@ -100,7 +141,12 @@ void register_tune(Registry& r) {
   sub->add_flag("--plots", o->plots, "Write the convergence figure (paper Fig. 14)");
   add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
-  r.add(sub, [o] { return run_tune(*o); });
+  r.add(sub, [o, sub] {
+    o->given.clear();
+    for (const CLI::Option* opt : sub->get_options())
+      if (opt->count() > 0 && !opt->get_lnames().empty()) o->given.push_back("--" + opt->get_lnames().front());
+    return run_tune(*o);
+  });
 }
 
 }  // namespace armtune::cli

@@ -63,6 +63,7 @@ nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nl
   if (config.contains("tuning")) {
     config["tuning"].erase("threads");
     config["tuning"].erase("optimizer");
+    config["tuning"].erase("checkpoint_every");  // when tune saves its state, not what it finds
   }
   nlohmann::json s;
   s["config"] = config;

@@ -26,8 +26,9 @@ namespace armtune::cli {
 std::string optimizer_dir_name(const std::string& optimizer);
 
 // The settings that decide a tuning run's result: the config as loaded (after --set; without
-// `base`, [study], [sweep_weights], [sweep_boundary], tuning.threads and tuning.optimizer — the
-// thread count does not change results and the optimiser is chosen per run), the plant, the
+// `base`, [study], [sweep_weights], [sweep_boundary], tuning.threads, tuning.checkpoint_every and
+// tuning.optimizer — neither the thread count nor tune's checkpoints change results, and the optimiser is
+// chosen per run), the plant, the
 // stopping rule (budget and iteration cap after --budget), plus `extra` (e.g. the seed base).
 nlohmann::json run_settings(const Experiment& x, const TuningConfig& t, const nlohmann::json& extra);
 // FNV-1a 64-bit hash of the settings' JSON text (keys sorted), 16 hex digits.

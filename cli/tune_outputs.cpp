@@ -52,6 +52,15 @@ nlohmann::json ensemble_json(const TuneResult& r) {
       {"aggregate", aggregate_to_string(r.aggregate)}, {"J", aggregate_costs(J, r.aggregate)}, {"members", members}};
 }
 
+CostCounters cost_counters(const TuningCost& cost) {
+  return {cost.evaluations(), cost.truncated(), cost.diverged(), cost.ticks_simulated(), cost.ticks_full()};
+}
+
+CostCounters operator+(const CostCounters& a, const CostCounters& b) {
+  return {a.evaluations + b.evaluations, a.truncated + b.truncated, a.diverged + b.diverged,
+          a.ticks_simulated + b.ticks_simulated, a.ticks_full + b.ticks_full};
+}
+
 TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, bool progress,
                 const std::string& progress_label, const TuneHooks& hooks) {
   TuneResult res;
@@ -63,6 +72,7 @@ TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, 
   cost.use_lanes(t.lanes);
   res.simd_target = cost.simd_target();
   res.lanes = cost.lanes();
+  if (hooks.cost_ready) hooks.cost_ready(cost);
   OptimizerSettings settings = t.settings;
   settings.aspso.threads = res.threads;
   settings.pso.threads = res.threads;
@@ -86,11 +96,13 @@ TuneResult tune(const Experiment& x, const TuningConfig& t, std::uint64_t seed, 
     if (line) line(r);
     if (hooks.observer) hooks.observer(r);
   };
-  res.opt = opt->minimize(cost, t.stop, seed, cb);
-  res.evaluations = cost.evaluations();
-  res.truncated = cost.truncated();
-  res.diverged = cost.diverged();
-  res.tick_fraction = cost.ticks_full() > 0 ? static_cast<double>(cost.ticks_simulated()) / cost.ticks_full() : 1.0;
+  res.opt = opt->minimize(cost, t.stop, seed, cb, hooks.control);
+  const CostCounters c = hooks.counters_before + cost_counters(cost);
+  res.evaluations = c.evaluations;
+  res.truncated = c.truncated;
+  res.diverged = c.diverged;
+  res.tick_fraction =
+      c.ticks_full > 0 ? static_cast<double>(c.ticks_simulated) / static_cast<double>(c.ticks_full) : 1.0;
   if (ensemble) {
     res.member_runs = cost.evaluate_members(res.opt.best_x.data());
     res.member_names = hooks.ensemble->names;

@@ -6,9 +6,11 @@
 #include <vector>
 
 #include "armtune/optimisers/optimizer.hpp"
+#include "armtune/optimisers/run_control.hpp"
 #include "armtune/optimisers/tuning_config.hpp"
 #include "armtune/toolkit/closed_loop.hpp"
 #include "armtune/toolkit/experiment.hpp"
+#include "armtune/toolkit/tuning_cost.hpp"
 #include "ensemble.hpp"
 #include "plots.hpp"
 
@@ -29,12 +31,25 @@ struct TuneResult {
   int lanes = 1;                       // lanes per thread
 };
 
+// The cost's counters (TuningCost): evaluations, early stops, divergences, control ticks.
+struct CostCounters {
+  long evaluations = 0, truncated = 0, diverged = 0, ticks_simulated = 0, ticks_full = 0;
+};
+CostCounters cost_counters(const TuningCost& cost);
+CostCounters operator+(const CostCounters& a, const CostCounters& b);
+
 // What a tuning run takes besides the experiment and its [tuning]: the ensemble whose aggregate J
 // is tuned (null or unconfigured: the experiment's scenario alone) and an observer called after
 // each iteration's record (e.g. a ProgressLog writing progress.jsonl), after the progress line.
+// `tune` interrupts, checkpoints and resumes through the rest (tune_checkpoint.hpp).
 struct TuneHooks {
+  TuneHooks(const Ensemble* e = nullptr, IterationCallback obs = {}) : ensemble(e), observer(std::move(obs)) {}
   const Ensemble* ensemble = nullptr;
   IterationCallback observer;
+  const RunControl* control = nullptr;  // passed to the optimiser (run_control.hpp); null = none
+  CostCounters counters_before;         // a resumed run's counters at its checkpoint, added to the result's
+  // Called once the cost is built, before its first evaluation (the checkpoint reads its counters).
+  std::function<void(const TuningCost&)> cost_ready;
 };
 
 // Runs t.optimizer on the experiment's cost from `seed`; progress lines on stderr when asked.

@@ -28,7 +28,7 @@ SwarmCoefficients aspso_coefficients(double d_hat, const AspsoSettings& s) {
 AspsoOptimizer::AspsoOptimizer(const AspsoSettings& settings) : settings_(settings) { settings_.validate(); }
 
 OptimizationResult AspsoOptimizer::minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
-                                            const IterationCallback& cb) {
+                                            const IterationCallback& cb, const RunControl* control) {
   const AspsoSettings s = settings_;
   auto planner = [s](const SwarmStatus& status) {
     const SwarmState state = aspso_state(status.diversity, status.stall_count, s);
@@ -41,7 +41,7 @@ OptimizationResult AspsoOptimizer::minimize(const Objective& objective, const St
     move.mutate = state == SwarmState::stagnation;
     return move;
   };
-  return run_swarm(objective, stop, seed, cb, settings_, planner, DeMutation{s.mutate_fraction, s.de_F});
+  return run_swarm(objective, stop, seed, cb, settings_, planner, DeMutation{s.mutate_fraction, s.de_F}, control);
 }
 
 }  // namespace armtune

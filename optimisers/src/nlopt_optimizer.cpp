@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -12,6 +13,7 @@
 
 #include "armtune/config/enum_names.hpp"
 #include "armtune/config/format.hpp"
+#include "armtune/optimisers/run_control.hpp"
 #include "armtune/optimisers/swarm_core.hpp"
 
 namespace armtune {
@@ -44,6 +46,8 @@ struct Run {
   const Objective* objective = nullptr;
   const StopCriteria* stop = nullptr;
   const IterationCallback* cb = nullptr;
+  const RunControl* control = nullptr;  // optional
+  std::size_t replayed = 0;             // evaluations answered from control->replay so far
   nlopt::opt* opt = nullptr;
   std::size_t record_every = 1;
   RunClock clock;
@@ -80,6 +84,21 @@ struct Run {
     return reached_stop(*stop, {result->best_value, result->evaluations, iterations, complete, no_improve}, clock);
   }
 
+  // The cost of x: from the replayed trace while it lasts (method.md §7.6), else evaluated.
+  double answer() {
+    const EvaluationTrace* trace = control ? control->replay : nullptr;
+    if (trace && replayed < trace->size()) {
+      const double* recorded = &trace->x[replayed * trace->dimension];
+      if (trace->dimension != x.size() || std::memcmp(recorded, x.data(), x.size() * sizeof(double)) != 0)
+        throw std::runtime_error("replay: NLopt asked at evaluation " + std::to_string(replayed + 1) +
+                                 " for another point than the recorded run did; the trace belongs to another run");
+      return trace->J[replayed++];
+    }
+    const double J = objective->evaluate(x.data(), std::numeric_limits<double>::infinity(), 0).value;
+    if (control && control->evaluated) control->evaluated(x.data(), x.size(), J);
+    return J;
+  }
+
   double call(const double* xin) {
     if (error || own_reason || result->evaluations >= stop->max_evaluations) {
       // Never call the objective past a stop: NLopt may ask once more before it notices.
@@ -89,22 +108,24 @@ struct Run {
     }
     try {
       for (std::size_t k = 0; k < x.size(); ++k) x[k] = std::clamp(xin[k], 0.0, 1.0);
-      const Evaluation e = objective->evaluate(x.data(), std::numeric_limits<double>::infinity(), 0);
+      const double J = answer();
       ++result->evaluations;
-      if (e.value < result->best_value) {
-        result->best_value = e.value;
+      if (J < result->best_value) {
+        result->best_value = J;
         result->best_x = x;
       }
-      block_sum += e.value;
+      block_sum += J;
       ++block_count;
       if (block_count == record_every) emit_record();
       // max_evaluations is left to NLopt's own maxeval (stop reason from its result code).
       const char* reason = check_stop();
+      if (reason == nullptr && control && control->stop_requested && control->stop_requested())
+        reason = kInterruptedReason;
       if (reason != nullptr && std::string(reason) != "max_evaluations") {
         own_reason = reason;
         opt->force_stop();
       }
-      return e.value;
+      return J;
     } catch (...) {
       error = std::current_exception();
       opt->force_stop();
@@ -143,7 +164,7 @@ NloptOptimizer::NloptOptimizer(const std::string& algorithm, const NloptSettings
 }
 
 OptimizationResult NloptOptimizer::minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
-                                            const IterationCallback& cb) {
+                                            const IterationCallback& cb, const RunControl* control) {
   stop.validate();
   const std::size_t d = objective.dimension();
   if (d == 0) throw std::invalid_argument("objective dimension must be >= 1");
@@ -155,6 +176,7 @@ OptimizationResult NloptOptimizer::minimize(const Objective& objective, const St
   run.objective = &objective;
   run.stop = &stop;
   run.cb = &cb;
+  run.control = control;
   run.record_every = settings_.record_every;
   run.x.assign(d, 0.5);
   run.result = &result;
@@ -215,7 +237,8 @@ OptimizationResult NloptOptimizer::minimize(const Objective& objective, const St
     result.wall_seconds = run.clock.seconds();
     std::rethrow_exception(run.error);
   }
-  if (run.block_count > 0) run.emit_record();
+  // An interrupted run keeps whole pseudo-iterations only: its continuation replays the rest.
+  if (run.block_count > 0 && std::strcmp(reason, kInterruptedReason) != 0) run.emit_record();
   result.iterations = result.log.empty() ? 0 : result.log.size() - 1;
   result.stop_reason = reason;
   if (result.best_value <= stop.target_value) result.stop_reason = "target";

@@ -15,7 +15,7 @@ double pso_inertia(std::size_t t, std::size_t planned, const PsoSettings& s) {
 PsoOptimizer::PsoOptimizer(const PsoSettings& settings) : settings_(settings) { settings_.validate(); }
 
 OptimizationResult PsoOptimizer::minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
-                                          const IterationCallback& cb) {
+                                          const IterationCallback& cb, const RunControl* control) {
   const PsoSettings s = settings_;
   auto planner = [s](const SwarmStatus& status) {
     SwarmMove move;
@@ -24,7 +24,7 @@ OptimizationResult PsoOptimizer::minimize(const Objective& objective, const Stop
     move.c2 = s.c2;
     return move;
   };
-  return run_swarm(objective, stop, seed, cb, settings_, planner);
+  return run_swarm(objective, stop, seed, cb, settings_, planner, DeMutation{}, control);
 }
 
 }  // namespace armtune

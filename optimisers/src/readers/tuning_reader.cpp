@@ -13,6 +13,7 @@ TuningConfig read_tuning(const ConfigNode& node, int n) {
   stop_fields().read(node, t.stop);
   t.threads = static_cast<std::size_t>(node.integer("threads", 0, static_cast<long>(kMaxThreads)));
   t.lanes = static_cast<int>(node.integer("lanes", 0, kMaxLanes));
+  t.checkpoint_every = static_cast<std::size_t>(node.integer("checkpoint_every", 0, kMaxCheckpointEvery));
   aspso_fields().read(node.child("aspso"), t.settings.aspso, &node);
   pso_fields().read(node.child("pso"), t.settings.pso, &node);
   nlopt_fields().read(node.child("nlopt"), t.settings.nlopt);

@@ -43,7 +43,7 @@ class AspsoOptimizer final : public Optimizer {
   // DE/rand/1 move and the rest the usual velocity update with the coefficients of d̂; c is
   // then reset. Records carry d̂, the state, w, c1, c2 and the number mutated.
   OptimizationResult minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
-                              const IterationCallback& cb = {}) override;
+                              const IterationCallback& cb = {}, const RunControl* control = nullptr) override;
   std::string name() const override { return "aspso"; }
   const AspsoSettings& settings() const { return settings_; }
 

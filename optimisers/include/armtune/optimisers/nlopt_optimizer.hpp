@@ -45,7 +45,7 @@ class NloptOptimizer final : public Optimizer {
   // settings: validated here.
   NloptOptimizer(const std::string& algorithm, const NloptSettings& settings);
   OptimizationResult minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
-                              const IterationCallback& cb = {}) override;
+                              const IterationCallback& cb = {}, const RunControl* control = nullptr) override;
   std::string name() const override { return "nlopt:" + algorithm_; }
 
   // The last run's result; after minimize() threw, what was known when it stopped (best point

@@ -41,13 +41,17 @@ struct StopCriteria {
 const FieldTable<StopCriteria>& stop_fields();
 
 // Wall time since a run started, s (steady clock).
+// A resumed run's clock starts at the seconds the run had already taken (method.md §7.6).
 class RunClock {
  public:
-  RunClock() : start_(std::chrono::steady_clock::now()) {}
-  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  explicit RunClock(double already = 0.0) : start_(std::chrono::steady_clock::now()), already_(already) {}
+  double seconds() const {
+    return already_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
 
  private:
   std::chrono::steady_clock::time_point start_;
+  double already_;
 };
 
 // Where a run stands when its stop criteria are checked.
@@ -103,13 +107,17 @@ struct OptimizationResult {
 // thread. An exception it throws aborts the run and propagates out of minimize().
 using IterationCallback = std::function<void(const IterationRecord&)>;
 
+struct RunControl;  // run_control.hpp: interrupt, checkpoint, resume
+
 class Optimizer {
  public:
   virtual ~Optimizer() = default;
   // Minimises `objective` over [0,1]^D. Same seed and settings -> identical result and log
   // (wall times aside), at any thread count. An exception thrown by the objective propagates.
+  // control (optional, run_control.hpp): stop on request at a boundary, hand out checkpoints,
+  // continue from one — a continued run's result and log are the uninterrupted run's.
   virtual OptimizationResult minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
-                                      const IterationCallback& cb = {}) = 0;
+                                      const IterationCallback& cb = {}, const RunControl* control = nullptr) = 0;
   // The name make_optimizer knows it by, e.g. "aspso", "nlopt:GN_DIRECT_L".
   virtual std::string name() const = 0;
 };

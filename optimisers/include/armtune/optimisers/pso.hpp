@@ -21,7 +21,7 @@ class PsoOptimizer final : public Optimizer {
   // settings: validated here (std::invalid_argument on a bad field).
   explicit PsoOptimizer(const PsoSettings& settings);
   OptimizationResult minimize(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
-                              const IterationCallback& cb = {}) override;
+                              const IterationCallback& cb = {}, const RunControl* control = nullptr) override;
   std::string name() const override { return "pso"; }
   const PsoSettings& settings() const { return settings_; }
 

@@ -74,11 +74,15 @@ using SwarmPlanner = std::function<SwarmMove(const SwarmStatus&)>;
 
 // Runs the loop described in the file comment with the shared settings of either swarm
 // (already validated) and, when the planner mutates, ASPSO's DE move. Throws
-// std::invalid_argument for a bad stop criterion or an objective of dimension 0; rethrows an
-// exception of the objective.
+// std::invalid_argument for a bad stop criterion, an objective of dimension 0 or a resume state
+// of other sizes; rethrows an exception of the objective.
+// control (optional, run_control.hpp): after each iteration's record and callback, the stop
+// criteria are checked, then control->stop_requested (only when none holds), then
+// control->checkpoint is handed the state — everything the next iteration reads, the generator
+// included. Continuing from such a state (control->resume) gives the uninterrupted run's bits.
 OptimizationResult run_swarm(const Objective& objective, const StopCriteria& stop, std::uint64_t seed,
                              const IterationCallback& cb, const SwarmSettings& swarm, const SwarmPlanner& planner,
-                             const DeMutation& mutation = {});
+                             const DeMutation& mutation = {}, const RunControl* control = nullptr);
 
 // D = (1/N) Σ_i ‖x_i − x̄‖² (method.md §7.2). positions: n × d values, row-major.
 double swarm_diversity(const double* positions, std::size_t n, std::size_t d);

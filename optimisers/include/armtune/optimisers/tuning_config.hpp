@@ -17,7 +17,10 @@ struct TuningConfig {
   OptimizerSettings settings;
   std::size_t threads = 0;  // 0 = every core
   int lanes = 0;  // SIMD lanes per thread (docs/lanes.md): 1 = scalar path, 0 = one vector of the widest target
-  ParameterSpace space;     // the space of `law` (one of `spaces`)
+  // `armtune tune` writes a swarm's checkpoint every this many iterations (0 = only when
+  // interrupted), so a kill -9 loses at most that many (docs/cli.md). Does not change results.
+  std::size_t checkpoint_every = 1;
+  ParameterSpace space;                  // the space of `law` (one of `spaces`)
   std::map<Law, ParameterSpace> spaces;  // every [[tuning.space.<law>]] of the config
 };
 
@@ -26,6 +29,8 @@ void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t 
 
 // Largest lane count a config or --lanes may ask for.
 inline constexpr int kMaxLanes = 256;
+// Largest tuning.checkpoint_every (the iteration cap's order of magnitude).
+inline constexpr long kMaxCheckpointEvery = 100000000;
 // --lanes over a loaded config: -1 = keep, else in [0, kMaxLanes] (ConfigError naming the flag).
 void override_lanes(TuningConfig& t, long lanes);
 
