@@ -234,7 +234,7 @@ std::string checkpoint_json(const TuneInvocation& inv, const std::string& finger
 }
 
 std::string trace_header(std::size_t d) {
-  return "# armtune tune: NLopt's evaluations in order (method.md 7.6), hex floats: J, x_1..x_" + std::to_string(d) +
+  return "# armtune tune: NLopt's evaluations in order (method.md 7.7), hex floats: J, x_1..x_" + std::to_string(d) +
          ", then the cost's counters after it (evaluations truncated diverged ticks_simulated ticks_full)\n";
 }
 

@@ -1,8 +1,8 @@
-// The checkpoint of `armtune tune` (issue 14, docs/cli.md "Interrupting and resuming a tune"):
+// The checkpoint of `armtune tune` (issue 14, docs/cli.md (interrupting and resuming a tune)):
 // D/checkpoint/state.json — what was asked (the invocation), the run's fingerprint, the build,
 // the cost's counters and, for a swarm, its whole state and log; for NLopt,
 // D/checkpoint/evaluations.tsv — every evaluation as it happened, replayed on resume
-// (method.md §7.6). Every double is written as a C99 hex float (%a), so it reads back to the bit.
+// (method.md §7.7). Every double is written as a C99 hex float (%a), so it reads back to the bit.
 #pragma once
 
 #include <cstddef>

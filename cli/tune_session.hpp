@@ -1,5 +1,5 @@
 // One `armtune tune` run with its interrupt handling, periodic checkpoint and resume (issue 14,
-// docs/cli.md "Interrupting and resuming a tune"; method.md §7.6 for the optimiser side).
+// docs/cli.md (interrupting and resuming a tune); method.md §7.7 for the optimiser side).
 //
 // - SIGINT / SIGTERM only note the signal (tune_signals.hpp); the optimiser stops at its next
 //   boundary: a swarm finishes the batch in flight (its iteration) — a lane batch spans every

@@ -1,4 +1,4 @@
-// Interrupting and continuing an optimiser run (method.md §7.6, run_control.hpp): a run stopped at
+// Interrupting and continuing an optimiser run (method.md §7.7, run_control.hpp): a run stopped at
 // iteration k and continued from its checkpoint (swarms) or by replaying its evaluations (NLopt)
 // ends with the uninterrupted run's best point, value, evaluation count and log, bit for bit
 // (wall times aside), also when the continuation uses another thread count.

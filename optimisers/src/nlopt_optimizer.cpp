@@ -84,7 +84,7 @@ struct Run {
     return reached_stop(*stop, {result->best_value, result->evaluations, iterations, complete, no_improve}, clock);
   }
 
-  // The cost of x: from the replayed trace while it lasts (method.md §7.6), else evaluated.
+  // The cost of x: from the replayed trace while it lasts (method.md §7.7), else evaluated.
   double answer() {
     const EvaluationTrace* trace = control ? control->replay : nullptr;
     if (trace && replayed < trace->size()) {

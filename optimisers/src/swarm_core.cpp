@@ -59,7 +59,7 @@ std::size_t uniform_index(std::mt19937_64& rng, std::size_t n) {
 namespace {
 
 // The loop of swarm_core.hpp with its state in one SwarmCheckpoint, so that a checkpoint is a
-// copy of it and a resumed run continues from the very bits it stopped at (method.md §7.6).
+// copy of it and a resumed run continues from the very bits it stopped at (method.md §7.7).
 class SwarmLoop {
  public:
   SwarmLoop(const Objective& objective, const StopCriteria& stop, const IterationCallback& cb,

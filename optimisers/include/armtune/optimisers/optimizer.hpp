@@ -41,7 +41,7 @@ struct StopCriteria {
 const FieldTable<StopCriteria>& stop_fields();
 
 // Wall time since a run started, s (steady clock).
-// A resumed run's clock starts at the seconds the run had already taken (method.md §7.6).
+// A resumed run's clock starts at the seconds the run had already taken (method.md §7.7).
 class RunClock {
  public:
   explicit RunClock(double already = 0.0) : start_(std::chrono::steady_clock::now()), already_(already) {}

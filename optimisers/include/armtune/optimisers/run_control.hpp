@@ -1,4 +1,4 @@
-// Stopping a run at a boundary on request and continuing it later exactly (method.md §7.6).
+// Stopping a run at a boundary on request and continuing it later exactly (method.md §7.7).
 // A swarm hands out its whole state after every iteration (SwarmCheckpoint) and continues from
 // one; NLopt cannot be checkpointed, so it reports every evaluation and, to continue, is re-run
 // from the start with the same seed while its first M evaluations are answered from the record
