@@ -138,7 +138,7 @@ void TuneSession::annotate(nlohmann::json& record, const TuneResult& r) const {
   record["status"] = interrupted(r) ? "interrupted" : "complete";
   if (!interrupted(r)) return;
   record["interrupted"] = {{"signal", signal_name(InterruptGuard::signal())},
-                           {"iterations_done", r.opt.iterations},
+                           {"iterations_done", r.opt.log.size()},  // records, iteration 0 included
                            {"evaluations_done", r.opt.evaluations},
                            {"resume", resume_command()}};
 }
@@ -151,10 +151,12 @@ int TuneSession::finish(const TuneResult& r) {
     return 0;
   }
   const int sig = InterruptGuard::signal();
+  const std::string done =
+      r.opt.log.empty() ? "no iteration done yet" : "iteration " + std::to_string(r.opt.log.back().iteration) + " done";
   std::fprintf(stderr,
-               "armtune: interrupted by %s after iteration %zu (%zu of %zu evaluations); best so far, log and "
-               "checkpoint in %s; resume with: %s\n",
-               signal_name(sig), r.opt.iterations, r.opt.evaluations, budget_, dir_.c_str(), resume_command().c_str());
+               "armtune: interrupted by %s after %zu of %zu evaluations (%s); best so far, log and checkpoint in %s; "
+               "resume with: %s\n",
+               signal_name(sig), r.opt.evaluations, budget_, done.c_str(), dir_.c_str(), resume_command().c_str());
   return 128 + sig;
 }
 
