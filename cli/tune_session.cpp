@@ -82,8 +82,11 @@ void TuneSession::start(const TuningCost& cost) {
                       " path (docs/lanes.md), whose J differ in the last bits; keep --lanes 1 (scalar) or any other "
                       "count (lanes) as the run had it");
   fs::create_directories(dir_);
-  if (!resume_) fs::remove_all(checkpoint_dir(dir_));
+  if (!resume_) fs::remove_all(checkpoint_dir(dir_));  // a fresh run starts over
   fs::create_directories(checkpoint_dir(dir_));
+  // a state.json.tmp.<pid> of a run killed while writing it (state.json itself is intact)
+  for (const fs::directory_entry& e : fs::directory_iterator(checkpoint_dir(dir_)))
+    if (e.path().filename().string().rfind("state.json.tmp.", 0) == 0) fs::remove(e.path());
   live_ = std::make_unique<ProgressLog>(dir_ + "/progress.jsonl");
   if (resume_ && resume_->swarm)
     for (const IterationRecord& r : resume_->log) live_->write(r);
