@@ -130,6 +130,25 @@ TEST_P(TuneResume, KillNineLosesAtMostOneIteration) {
   expect_same_outputs(scratch_dir() / whole, d);
 }
 
+// SIGINT every 10 ms from the first iteration record until the process ends: signals arrive
+// during the batches and while the files are written, and none of them may leave a file half
+// written or change what the resumed run produces.
+TEST(TuneResumeSignals, ASignalStormLeavesConsistentFiles) {
+  ASSERT_EQ(run_cli(tune_args("aspso", "storm_whole"), "storm_whole").code, 0);
+  const CliOutput s = run_shell("'" + std::string(ARMTUNE_CLI) + "' " + tune_args("aspso", "storm") +
+                                    " & p=$!; while [ ! -s storm/progress.jsonl ]; do sleep 0.01; done;"
+                                    " while kill -INT $p 2>/dev/null; do sleep 0.01; done; wait $p",
+                                "storm");
+  EXPECT_EQ(s.code, 130) << s.err;
+  const fs::path d = scratch_dir() / "storm";
+  EXPECT_EQ(read_json(d / "record.json")["status"], "interrupted");
+  EXPECT_NO_THROW(read_json(d / "checkpoint/state.json"));
+  EXPECT_EQ(lines(s.err).back().find("armtune: interrupted by SIGINT"), 0u) << s.err;
+  const CliOutput r = run_cli("tune --resume storm", "storm_resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_outputs(scratch_dir() / "storm_whole", d);
+}
+
 INSTANTIATE_TEST_SUITE_P(Optimisers, TuneResume, ::testing::Values("aspso", "pso", "nlopt:GN_CRS2_LM"),
                          [](const auto& info) { return info.param.substr(info.param.find(':') + 1); });
 
