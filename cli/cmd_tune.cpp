@@ -1,7 +1,10 @@
 // armtune tune: tune the law's parameters with ASPSO, PSO or an NLopt global method (issue 4).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <filesystem>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -19,6 +22,7 @@
 #include "progress.hpp"
 #include "progress_log.hpp"
 #include "tune_outputs.hpp"
+#include "tune_session.hpp"
 
 namespace armtune::cli {
 
@@ -33,6 +37,8 @@ struct TuneOptions {
   long lanes = -1;
   std::string out = "out/tune";
   bool plots = false;
+  std::string resume;              // --resume D
+  std::vector<std::string> given;  // the options given on the command line
   bool force = false;
 };
 
@@ -43,7 +49,35 @@ std::string sets_text(const std::vector<std::string>& sets) {
   return s;
 }
 
-int run_tune(const TuneOptions& o) {
+// --resume D: the run's own options from D's checkpoint; only --threads and --lanes may change.
+TuneInvocation resolve_invocation(TuneOptions& o, std::optional<TuneCheckpoint>& cp) {
+  if (o.resume.empty()) {
+    if (o.x.config.empty()) throw ConfigError("--config: required (or --resume D to continue an interrupted tune)");
+    return {std::filesystem::current_path().string(), o.x, o.optimizer, o.seed, o.budget, o.threads, o.lanes, o.plots};
+  }
+  for (const std::string& f : o.given)
+    if (f != "--resume" && f != "--threads" && f != "--lanes")
+      throw ConfigError(f + ": not with --resume (the run's options are read from " + o.resume +
+                        "/checkpoint; only --threads and --lanes may change)");
+  cp = read_tune_checkpoint(o.resume);
+  TuneInvocation inv = cp->invocation;
+  auto given = [&](const char* f) { return std::find(o.given.begin(), o.given.end(), f) != o.given.end(); };
+  if (given("--threads")) inv.threads = o.threads;
+  if (given("--lanes")) inv.lanes = o.lanes;
+  o.x = inv.x;
+  o.optimizer = inv.optimizer;
+  o.seed = inv.seed;
+  o.budget = inv.budget;
+  o.threads = inv.threads;
+  o.lanes = inv.lanes;
+  o.plots = inv.plots;
+  o.out = o.resume;
+  return inv;
+}
+
+int run_tune(TuneOptions o) {
+  std::optional<TuneCheckpoint> cp;
+  const TuneInvocation inv = resolve_invocation(o, cp);
   Loaded l = load_config(o.x);
   check_threads(l.x, o.threads, "--threads");
   if (!l.tuning) throw ConfigError(o.x.config + ": tuning: missing (armtune tune needs a [tuning] table)");
@@ -51,12 +85,10 @@ int run_tune(const TuneOptions& o) {
   override_tuning(t, o.optimizer, o.budget, o.threads);
   override_lanes(t, o.lanes);
   const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : l.x.seed;
-  nlohmann::json extra = {{"seed", seed}, {"optimizer", t.optimizer}};
-  if (l.ensemble.configured()) extra["ensemble"] = ensemble_settings(l.ensemble);
-  const std::string fp = settings_fingerprint(run_settings(l.x, t, extra));
+  const std::string fp = tune_fingerprint(l, t, seed);
+  TuneSession session(o.out, inv, fp, t, cp ? &*cp : nullptr);  // refuses a changed config, writes nothing
   OutputFolder folder = OutputFolder::open(o.out, {"tune", fp}, FolderAccess::exclusive, o.force);
-  ProgressLog live(o.out + "/progress.jsonl");
-  const TuneResult res = tune(l.x, t, seed, /*progress=*/true, "", {&l.ensemble, live.observer()});
+  const TuneResult res = tune(l.x, t, seed, /*progress=*/true, "", session.hooks(&l.ensemble));
 
   const std::string params = best_params_toml(l.x, t, res, seed);
   Unit& files = folder.unit();
@@ -64,8 +96,11 @@ int run_tune(const TuneOptions& o) {
   files.stage("convergence.csv", convergence_csv(res.opt.log));
   nlohmann::json rec = tune_record(l.x, t, res, seed);
   rec["command"] = "tune";
+  session.annotate(rec, res);
   files.stage("record.json", rec.dump(2) + "\n");
   files.commit();
+  if (TuneSession::interrupted(res)) return session.finish(res);
+  session.finish(res);
 
   std::printf("%s on the %s plant, seed %llu: best J = %.10g after %zu evaluations (%s), %.1f s wall\n",
               t.optimizer.c_str(), plant_kind_to_string(l.x.plant.kind), static_cast<unsigned long long>(seed),
@@ -110,7 +145,11 @@ int run_tune(const TuneOptions& o) {
 void register_tune(Registry& r) {
   auto o = std::make_shared<TuneOptions>();
   CLI::App* sub = r.app->add_subcommand("tune", "Tune the controller's parameters ([tuning] of the config)");
-  sub->add_option("--config", o->x.config, "Experiment config with a [tuning] table")->required();
+  sub->add_option("--config", o->x.config, "Experiment config with a [tuning] table (required unless --resume)");
+  sub->add_option("--resume", o->resume,
+                  "Continue the interrupted tune whose --out is D, from its checkpoint (docs/cli.md); "
+                  "only --threads and --lanes may be given with it")
+      ->type_name("D");
   add_choice_flag(sub, "--optimizer", o->optimizer, optimizer_names(),
                   "aspso | pso | nlopt:GN_DIRECT_L | nlopt:GN_CRS2_LM | nlopt:GN_ISRES | nlopt:GN_ESCH | "
                   "nlopt:GN_MLSL_LDS (default: tuning.optimizer)");
@@ -128,7 +167,12 @@ void register_tune(Registry& r) {
   add_force_option(sub, o->force);
   add_plot_format_option(sub);
   add_set_option(sub, o->x.sets);
-  r.add(sub, [o] { return run_tune(*o); });
+  r.add(sub, [o, sub] {
+    o->given.clear();
+    for (const CLI::Option* opt : sub->get_options())
+      if (opt->count() > 0 && !opt->get_lnames().empty()) o->given.push_back("--" + opt->get_lnames().front());
+    return run_tune(*o);
+  });
 }
 
 }  // namespace armtune::cli

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace armtune::cli {
@@ -34,6 +35,9 @@ namespace armtune::cli {
 // results (settings_fingerprint of study_common.hpp, or any stable hash). `settings` (optional)
 // is stored in the marker so that a refusal can name the settings that differ.
 struct FolderClaim {
+  FolderClaim(std::string command_, std::string fingerprint_, nlohmann::json settings_ = nullptr, bool jobs_ = false)
+      : command(std::move(command_)), fingerprint(std::move(fingerprint_)), settings(std::move(settings_)),
+        jobs(jobs_) {}
   std::string command;
   std::string fingerprint;
   nlohmann::json settings;  // null: not stored

@@ -57,7 +57,9 @@ TEST(CliJobs, TwoShardsAtOnceThenASummaryEqualOneProcess) {
   test::expect_same_results(single_study(), d);
   // Locks live in the units' bookkeeping (.armtune/), never beside the results.
   for (const auto& e : fs::recursive_directory_iterator(d))
-    if (e.path().extension() == ".lock") EXPECT_EQ(e.path().parent_path().filename(), ".armtune") << e.path();
+    if (e.path().extension() == ".lock") {
+      EXPECT_EQ(e.path().parent_path().filename(), ".armtune") << e.path();
+    }
 }
 
 TEST(CliJobs, AJobLockedByAnotherProcessIsLeftToIt) {
