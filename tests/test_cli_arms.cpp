@@ -95,7 +95,7 @@ TEST(CliArms, ExportMjcfWritesTheArmAndRefusesBadInput) {
     EXPECT_NE(o.err.find(needle), std::string::npos) << o.err;
     EXPECT_FALSE(fs::exists(out.parent_path())) << "written for " << args;
   };
-  refused("--arm '" + kSource + "/tests/data/no_such_arm.urdf'", "cannot read");
+  refused("--arm '" + kSource + "/tests/data/no_such_arm.urdf'", "no such file");
   refused("--arm '" + kUr3Urdf + "' --set friction.smoothing=-1", "friction.smoothing");
   refused("--arm '" + kUr3Urdf + "' --integrator implicit", "--integrator");
   refused("--arm '" + kUr3Urdf + "' --timestep -1", "--timestep");

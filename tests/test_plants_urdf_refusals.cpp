@@ -64,7 +64,7 @@ TEST(UrdfRefusals, UnreadableOrIllFormedFiles) {
     load_urdf_arm("/nonexistent/arm.urdf", std::nullopt);
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
-    expect_refused(e.what(), {"/nonexistent/arm.urdf", "cannot read"});
+    expect_refused(e.what(), {"/nonexistent/arm.urdf", "no such file"});
   }
   expect_refused(refusal("<robot name=\"x\"><link name=\"a\">"), {"arm.urdf: not a valid URDF (urdfdom: "});
   expect_refused(refusal("not xml"), {"arm.urdf: not a valid URDF (urdfdom: "});

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "armtune/config/input_file.hpp"
+
 namespace armtune {
 
 ConfigDoc::~ConfigDoc() = default;
@@ -35,10 +37,10 @@ void record_origin(const toml::table& t, const std::string& prefix, const std::s
 
 toml::table parse_with_base(const std::string& path, int depth, std::map<std::string, std::string>& origin) {
   if (depth > 8) throw ConfigError(path + ": base: more than 8 nested base files (a cycle?)");
-  if (!std::filesystem::exists(path)) throw ConfigError(path + ": no such file");
+  const std::string text = read_input_file(path);
   toml::table t;
   try {
-    t = toml::parse_file(path);
+    t = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw ConfigError(path + ":" + std::to_string(e.source().begin.line) +
                       ": TOML syntax error: " + std::string(e.description()));

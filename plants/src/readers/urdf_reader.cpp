@@ -8,13 +8,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "armtune/config/input_file.hpp"
 #include "armtune/plants/readers/arm_reader.hpp"
 #include "urdf_side_table.hpp"
 
@@ -309,12 +308,7 @@ ArmModel parse_urdf_arm(const std::string& xml, const std::string& file, const s
 }
 
 ArmModel load_urdf_arm(const std::string& path, const std::optional<ConfigNode>& side_table) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot read the URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(path + ": cannot read the URDF file");
-  return parse_urdf_arm(text.str(), path, side_table);
+  return parse_urdf_arm(read_input_file(path), path, side_table);
 }
 
 }  // namespace armtune
