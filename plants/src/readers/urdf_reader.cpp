@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -32,6 +33,29 @@ class CollectErrors : public console_bridge::OutputHandler {
   std::string errors_;
 };
 
+// urdfdom accepts joints that close a loop (a link below itself, or reached by two joints) as long
+// as one root remains; walking such a chain would never end. Every link must be reached from the
+// root exactly once.
+void check_tree(const urdf::ModelInterface& model, const std::string& file) {
+  std::set<const urdf::Link*> seen{model.getRoot().get()};
+  std::vector<const urdf::Link*> todo{model.getRoot().get()};
+  while (!todo.empty()) {
+    const urdf::Link* link = todo.back();
+    todo.pop_back();
+    for (const urdf::JointSharedPtr& j : link->child_joints) {
+      const urdf::Link* child = model.getLink(j->child_link_name).get();
+      if (!seen.insert(child).second)
+        throw ConfigError(file + ": joint '" + j->name + "' closes a loop: link '" + j->child_link_name +
+                          "' is reached twice from the root link (the links must form a tree)");
+      todo.push_back(child);
+    }
+  }
+  for (const auto& entry : model.links_)
+    if (!seen.count(entry.second.get()))
+      throw ConfigError(file + ": link '" + entry.first + "' is not connected to the root link '" +
+                        model.getRoot()->name + "' (its joints form a loop; the links must form a tree)");
+}
+
 urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const std::string& file) {
   static std::mutex console_mutex;  // console_bridge's handler is process-wide
   std::lock_guard<std::mutex> lock(console_mutex);
@@ -45,10 +69,21 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const s
     throw ConfigError(file + ": not a valid URDF (urdfdom: " + e.what() + ")");
   }
   console_bridge::restorePreviousOutputHandler();
+  // urdfdom links hold their child links by shared_ptr, so a loop of joints (refused below) would
+  // keep its links alive for ever: the model handed on empties every child list when released.
+  if (model)
+    model = urdf::ModelInterfaceSharedPtr(model.get(), [owner = model](urdf::ModelInterface* m) mutable {
+      for (auto& entry : m->links_) {
+        entry.second->child_links.clear();
+        entry.second->child_joints.clear();
+      }
+      owner.reset();
+    });
   // urdfdom returns a model even after some errors (e.g. an <inertial> it could not read).
   if (!model || !collect.errors().empty())
     throw ConfigError(file + ": not a valid URDF (urdfdom: " +
                       (collect.errors().empty() ? std::string("no model") : collect.errors()) + ")");
+  check_tree(*model, file);
   return model;
 }
 
