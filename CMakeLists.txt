@@ -12,6 +12,16 @@ endif()
 option(ARMTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ARMTUNE_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
 option(ARMTUNE_NATIVE "Compile with -march=native (benchmarks; results stay deterministic per machine)" OFF)
+option(ARMTUNE_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang: the fuzz preset, docs/testing.md)" OFF)
+if(ARMTUNE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ARMTUNE_FUZZ needs clang (libFuzzer): cmake --preset fuzz uses clang++-14")
+  endif()
+  # Every library the targets link is instrumented for libFuzzer's coverage and checked by the
+  # sanitizers; only the fuzz executables link libFuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -86,6 +96,9 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/armtun
 
 # Dependencies point one way: config <- plants <- toolkit <- optimisers <- analysis <- cli.
 # toml++ is seen only by config/src, ODE and urdfdom only by plants/src (the headers forward-declare).
+# The fuzz build links Debian's toml++ library like every other build: compiled into the config
+# module (header-only mode, instrumented), toml++ 3.3.0 stops the fuzzer at its own known defects
+# (docs/testing.md, tests/test_config_fuzz_regressions.cpp) before it reaches armtune's code.
 armtune_add_module(config PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
 target_include_directories(armtune_config PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/armtune/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armtune)
@@ -149,4 +162,9 @@ if(ARMTUNE_BUILD_TESTS)
 endif()
 if(ARMTUNE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ARMTUNE_FUZZ)
+  set_target_properties(armtune_cli PROPERTIES EXCLUDE_FROM_ALL ON)  # the fuzz build needs only the libraries
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
