@@ -58,14 +58,14 @@ const BadInput kCases[] = {
     {"dynamics --arm " + kArm + " --q 0,nan,0,0,0,0", "--q = 0,nan,0,0,0,0: \"nan\" must be finite"},
     {"export-mjcf --arm " + kArm + " --timestep 0", "export-mjcf: --timestep = 0: must be in (0, 1]"},
     // config values and paths
-    {"tune --config " + kSrc + "/configs", "configs: is a directory, not a config file"},
+    {"tune --config " + kSrc + "/configs", "configs: is a directory, not an input file"},
     {"tune --config " + kPaper + " --set seed=-1", "seed (set with --set) = -1: must be an integer in [0, "},
     {"tune --config " + kPaper + " --set seed=10.0",
      "seed (set with --set): must be an integer in [0, 9223372036854775807], got 10.0"},
     {"tune --config " + kPaper + " --set scenario.horizon=inf",
      "scenario.horizon (set with --set) = inf: must be finite, > 0"},
     {"tune --config includes-missing.toml", "includes-missing.toml: base = \"nope.toml\": no such file"},
-    {"dynamics --arm " + kSrc + "/configs --q 0", "configs: is a directory, not a config file"},
+    {"dynamics --arm " + kSrc + "/configs --q 0", "configs: is a directory, not an input file"},
     // lanes, evaluate, and the caps of [limits] (configs/paper.toml: max_threads 256, memory_mb 4000)
     {"tune --config " + kPaper + " --lanes 999", "tune: --lanes = 999: must be an integer in [0, 256]"},
     {"study --config " + kQuick + " --lanes -2", "study: --lanes = -2: must be an integer in [0, 256]"},

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "armtune/config/input_file.hpp"
+
 namespace armtune {
 
 ConfigDoc::~ConfigDoc() = default;
@@ -38,13 +40,10 @@ toml::table parse_with_base(const std::string& path, const std::string& includer
                             std::map<std::string, std::string>& origin) {
   if (depth > 8) throw ConfigError(path + ": base: more than 8 nested base files (a cycle?)");
   const std::string named = includer.empty() ? path : includer + ": base = \"" + path + "\"";
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw ConfigError(named + ": no such file");
-  if (std::filesystem::is_directory(status)) throw ConfigError(named + ": is a directory, not a config file");
+  const std::string text = read_input_file(path, named);
   toml::table t;
   try {
-    t = toml::parse_file(path);
+    t = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw ConfigError(path + ":" + std::to_string(e.source().begin.line) +
                       ": TOML syntax error: " + std::string(e.description()));
