@@ -9,7 +9,8 @@ target_compile_definitions(armtune_fuzz_support PRIVATE ARMTUNE_SOURCE_DIR="${PR
 
 # The config and --set targets run the command line's own loader (cli/load.cpp and the ensemble
 # members it loads), not a copy of it.
-add_library(armtune_fuzz_cli_load STATIC ${PROJECT_SOURCE_DIR}/cli/load.cpp ${PROJECT_SOURCE_DIR}/cli/ensemble.cpp)
+add_library(armtune_fuzz_cli_load STATIC ${PROJECT_SOURCE_DIR}/cli/load.cpp ${PROJECT_SOURCE_DIR}/cli/ensemble.cpp
+  ${PROJECT_SOURCE_DIR}/cli/limits.cpp)
 target_include_directories(armtune_fuzz_cli_load PUBLIC ${PROJECT_SOURCE_DIR}/cli)
 target_link_libraries(armtune_fuzz_cli_load PUBLIC armtune::armtune CLI11::CLI11 PRIVATE armtune_warnings)
 
