@@ -92,7 +92,7 @@ void BM_lanes(benchmark::State& state, lanes::SimdTarget target, int lanes) {
 void BM_idle(benchmark::State& state, bool refill) {
   const Experiment& x = paper_experiment("analytic", Integrator::ode3);
   static const std::vector<ControllerSpec> specs = [&x] {
-    const ParameterSpace space = read_parameter_space(x.doc->root().child("tuning"), Law::rbf_iitsmc, x.nominal.dof());
+    const ParameterSpace space = read_parameter_spaces(x.doc->root().child("tuning"), x.nominal.dof()).at(Law::rbf_iitsmc);
     std::mt19937_64 rng(17);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::vector<ControllerSpec> out;
