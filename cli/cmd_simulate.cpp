@@ -48,19 +48,19 @@ struct SimulatePath {
 };
 
 RunResult run_once(const Experiment& x, long lanes, const std::function<void(double)>& progress, SimulatePath& path) {
+  RunOptions ro;
+  ro.record = true;
+  ro.decimation = x.decimation;
+  ro.progress = progress;
   if (lanes != 1 && lanes::lanes_unsupported(x.plant, x.selected()).empty()) {
     lanes::LaneOptions options;
     options.lanes = static_cast<int>(lanes);
     lanes::LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, x.selected(), options);
     path.target = batch.target_name();
     path.lanes = batch.lanes();
-    return batch.run_recorded(x.selected(), x.decimation, progress);
+    return batch.run_recorded(x.selected(), ro);
   }
   ClosedLoop loop = x.make_loop();
-  RunOptions ro;
-  ro.record = true;
-  ro.decimation = x.decimation;
-  ro.progress = progress;
   return loop.run(x.selected(), ro);
 }
 

@@ -30,7 +30,10 @@ double recorded_run_bytes(const Experiment& x) {
   const double ticks = std::round(x.scenario.horizon / x.scenario.control_period);
   const double n = x.nominal.dof();
   const double rows = std::ceil(ticks / std::max(1, x.decimation));
-  double bytes = 8.0 * (2.0 * ticks * n + 6.0 * rows * n + rows);
+  // The decimated trace (6 signals and the time), its CSV text (at most 17 characters a number
+  // with its comma) and the streamed metrics' torque window (MetricsAccumulator, method.md §5.1).
+  const double window = std::min(ticks, 2.0 * std::round(x.metrics.chatter_window / (2.0 * x.scenario.control_period)) + 1.0);
+  double bytes = 8.0 * (6.0 * rows * n + rows) + 17.0 * rows * (6.0 * n + 1.0) + 8.0 * n * (window + 1.0);
   const PracticalEffects& pe = x.scenario.practical;
   if (pe.noise_q_std > 0.0 || pe.noise_dq_std > 0.0) bytes += 8.0 * ticks * 2.0 * n;
   return bytes;
@@ -46,8 +49,8 @@ void check_recorded_runs(const Experiment& x, std::size_t concurrent) {
   const double ticks = std::round(x.scenario.horizon / x.scenario.control_period);
   char detail[256];
   std::snprintf(detail, sizeof detail,
-                "%zu recorded run(s) of %.4g control ticks x %d joints: full-rate error and torque, every %d-th "
-                "tick of 6 signals, 8 B a number",
+                "%zu recorded run(s) of %.4g control ticks x %d joints: every %d-th tick of 6 signals, 8 B a "
+                "number and up to 17 B of CSV text",
                 concurrent, ticks, x.nominal.dof(), std::max(1, x.decimation));
   check_memory(x, static_cast<double>(concurrent) * recorded_run_bytes(x),
                "scenario.horizon = " + format_g(x.scenario.horizon, 10), detail);

@@ -90,6 +90,7 @@ TEST(ClosedLoopDivergence, HugeGainsStopEarlyWithTheDocumentedPenalty) {
   set_parameter(spec, "K", -1, 1e6);  // K T = 100 >> 2: the sampled loop blows up
   RunOptions ro;
   ro.record = true;
+  ro.full_rate = true;
   const RunResult r = loop.run(spec, ro);
   std::printf("[diverged, K = 1e6] t_stop = %.4f s, reason: %s, J = %.6g\n", r.t_stop, r.reason.c_str(), r.J);
   expect_diverged_properly(r, x, "huge gains");
@@ -104,6 +105,7 @@ TEST(ClosedLoopDivergence, StateBoundEndsTheRunAtOnceAndEarlierFailuresScoreWors
   ClosedLoop tight = x.make_loop();
   RunOptions ro;
   ro.record = true;
+  ro.full_rate = true;
   const RunResult r1 = tight.run(x.selected(), ro);
   std::printf("[diverged, max_abs_error 1e-3] t_stop = %.4g s, reason: %s\n", r1.t_stop, r1.reason.c_str());
   expect_diverged_properly(r1, x, "state bound");
@@ -129,6 +131,7 @@ TEST(ClosedLoopBound, LooseBoundIsBitIdenticalAndTightBoundTruncates) {
   ClosedLoop loop = x.make_loop();
   RunOptions ro;
   ro.record = true;
+  ro.full_rate = true;
   const RunResult full = loop.run(x.selected(), ro);
   ASSERT_EQ(full.status, RunStatus::ok) << full.reason;
   ASSERT_GT(full.J, 0.0);
@@ -192,6 +195,7 @@ TEST(ClosedLoopCost, StreamingCostEqualsTheCostOfTheRecordedMetrics) {
     ClosedLoop loop = x.make_loop();
     RunOptions ro;
     ro.record = true;
+    ro.full_rate = true;
     const RunResult r = loop.run(x.selected(), ro);
     ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
     ASSERT_EQ(r.metrics.size(), 6u);
@@ -226,6 +230,7 @@ TEST(ClosedLoopNoise, SameSeedSameRunDifferentSeedDifferentRun) {
   const Experiment c = load(config_path("paper.toml"), with_seed(2));
   RunOptions ro;
   ro.record = true;
+  ro.full_rate = true;
   ClosedLoop la = a.make_loop(), lb = b.make_loop(), lc = c.make_loop();
   const RunResult ra = la.run(a.selected(), ro);
   const RunResult ra2 = la.run(a.selected(), ro);  // the same loop object again
@@ -266,6 +271,7 @@ TEST(ClosedLoopDelay, AppliedTorqueIsTheCommandedOneKTicksLater) {
     ClosedLoop loop = x.make_loop();
     RunOptions ro;
     ro.record = true;
+    ro.full_rate = true;
     ro.decimation = 1;
     const RunResult r = loop.run(x.selected(), ro);
     ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
@@ -320,6 +326,7 @@ TEST(ClosedLoopSaturation, ClipsAtTheEffortLimits) {
   const Experiment xf = load(config_path("paper.toml"), off, "computed-torque");
   RunOptions ro;
   ro.record = true;
+  ro.full_rate = true;
   ClosedLoop ls = xs.make_loop(), lf = xf.make_loop();
   const RunResult rs = ls.run(xs.selected(), ro);
   const RunResult rf = lf.run(xf.selected(), ro);
@@ -355,6 +362,7 @@ TEST(ClosedLoopSaturation, ClipsAtTheEffortLimits) {
 TEST(ClosedLoopSaturation, EveryLawOnTheShippedScenarioStaysWithinTheLimits) {
   RunOptions ro;
   ro.record = true;
+  ro.full_rate = true;
   for (const std::string& law : law_names()) {
     SCOPED_TRACE(law);
     const Experiment x = load(config_path("paper.toml"), short_paper(0.3, 0.1), law);
@@ -394,6 +402,7 @@ TEST(ClosedLoopPlants, AnalyticAndOdeAgreeOnTheDefaultScenario) {
   ASSERT_EQ(xo.plant.kind, PlantKind::ode);
   RunOptions ro;
   ro.record = true;
+  ro.full_rate = true;
   ClosedLoop a = xa.make_loop(), o = xo.make_loop();
   const RunResult ra = a.run(xa.selected(), ro);
   const RunResult rode = o.run(xo.selected(), ro);

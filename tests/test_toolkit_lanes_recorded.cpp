@@ -9,6 +9,7 @@
 
 #include "armtune/toolkit/laws.hpp"
 #include "lanes_support.hpp"
+#include "metrics_compare.hpp"
 
 namespace armtune {
 namespace {
@@ -31,17 +32,31 @@ RunResult scalar_recorded(const Experiment& x, const ControllerSpec& spec, int d
   ClosedLoop loop(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost);
   RunOptions options;
   options.record = true;
+  options.full_rate = true;
   options.decimation = decimation;
   return loop.run(spec, options);
+}
+
+// The metrics a run computed while it went are the bits compute_metrics gives on its full-rate
+// recording (the streaming accumulator against the whole-signal definition, inside a real run).
+void expect_streamed_metrics(const Experiment& x, const RunResult& r) {
+  test::expect_same_metrics(
+      r.metrics,
+      compute_metrics(SignalView(r.trace.dt, r.trace.e_full, r.trace.tau_full, x.true_model.effort_limit), x.metrics),
+      "streamed against whole-recording metrics");
 }
 
 void expect_recorded_agrees(const Experiment& x, const ControllerSpec& spec, int decimation, double tol) {
   lanes::LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, spec);
   double progress_seen = -1.0;
-  const RunResult lane = batch.run_recorded(spec, decimation, [&](double f) {
+  RunOptions options;
+  options.decimation = decimation;
+  options.full_rate = true;
+  options.progress = [&](double f) {
     EXPECT_GE(f, progress_seen);
     progress_seen = f;
-  });
+  };
+  const RunResult lane = batch.run_recorded(spec, options);
   EXPECT_GE(progress_seen, 0.0) << "progress was never reported";
   const RunResult unrecorded = test::lane_runs(x, {spec}).front();
   EXPECT_EQ(lane.J, unrecorded.J) << "recording must not change the bits";
@@ -50,6 +65,8 @@ void expect_recorded_agrees(const Experiment& x, const ControllerSpec& spec, int
 
   const RunResult scalar = scalar_recorded(x, spec, decimation);
   test::expect_agrees(lane, scalar);
+  expect_streamed_metrics(x, lane);
+  expect_streamed_metrics(x, scalar);
   const Trace &a = lane.trace, &b = scalar.trace;
   ASSERT_EQ(a.rows, b.rows);
   ASSERT_GT(a.rows, 0);

@@ -66,13 +66,9 @@ bool ClosedLoop::out_of_bounds(const Eigen::VectorXd& q, const Eigen::VectorXd& 
   return false;
 }
 
-std::vector<JointMetrics> trace_metrics(const Trace& trace, double t_stop, const MetricsSettings& settings,
-                                        const Eigen::VectorXd& effort_limit) {
-  MetricsSettings ms = settings;
-  ms.impact_times.clear();
-  for (double ti : settings.impact_times)
-    if (ti < t_stop) ms.impact_times.push_back(ti);
-  return compute_metrics(SignalView(trace.dt, trace.e_full, trace.tau_full, effort_limit), ms);
+MetricsAccumulator run_metrics(const MetricsSettings& settings, double dt, int n, long ticks,
+                               const Eigen::VectorXd& effort_limit) {
+  return MetricsAccumulator(settings, dt, n, effort_limit, ticks);
 }
 
 RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options) {
@@ -84,8 +80,12 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   const int dec = std::max(1, options.decimation);
   if (options.record) {
     r.trace.dt = Tc;
-    r.trace.e_full.setZero(ticks_, n);
-    r.trace.tau_full.setZero(ticks_, n);
+    if (!metrics_stream_) metrics_stream_.emplace(run_metrics(metrics_, Tc, n, ticks_, true_.effort_limit));
+    metrics_stream_->reset();
+    if (options.full_rate) {
+      r.trace.e_full.setZero(ticks_, n);
+      r.trace.tau_full.setZero(ticks_, n);
+    }
     const Eigen::Index rows = (ticks_ + dec - 1) / dec;
     r.trace.t.reserve(static_cast<std::size_t>(rows));
     for (SampleMatrix* m : {&r.trace.q, &r.trace.dq, &r.trace.q_ref, &r.trace.e, &r.trace.tau}) m->setZero(rows, n);
@@ -138,8 +138,11 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
     }
     accumulator_.add(t, e_, tau_);
     if (options.record) {
-      r.trace.e_full.row(k) = e_.transpose();
-      r.trace.tau_full.row(k) = tau_.transpose();
+      metrics_stream_->push(e_.data(), tau_.data());
+      if (options.full_rate) {
+        r.trace.e_full.row(k) = e_.transpose();
+        r.trace.tau_full.row(k) = tau_.transpose();
+      }
       if (k % dec == 0) {
         const Eigen::Index row = k / dec;
         r.trace.t.push_back(t);
@@ -197,11 +200,11 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   if (r.diverged()) r.J = cost_.penalty * (2.0 - r.t_stop / T);
   if (r.truncated()) r.J = r.cost.J;
   if (options.record) {
-    if (r.ticks < ticks_) {
+    if (options.full_rate && r.ticks < ticks_) {
       r.trace.e_full.conservativeResize(r.ticks, n);
       r.trace.tau_full.conservativeResize(r.ticks, n);
     }
-    if (r.ticks > 0) r.metrics = trace_metrics(r.trace, r.t_stop, metrics_, true_.effort_limit);
+    if (r.ticks > 0) r.metrics = metrics_stream_->finish();
   }
   return r;
 }

@@ -186,25 +186,34 @@ RunResult LaneBatch::take(int lane) {
   return impl_->result_of(impl_->ended[static_cast<std::size_t>(lane)]);
 }
 
-RunResult LaneBatch::run_recorded(const ControllerSpec& spec, int decimation,
-                                  const std::function<void(double)>& progress) {
+RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& options) {
   if (busy_lanes() > 0) throw std::logic_error("LaneBatch::run_recorded: the batch is busy");
   Impl& I = *impl_;
   const LoopView& L = I.data.view;
   const Eigen::Index n = L.n, ticks = L.ticks;
-  const long dec = std::max(1, decimation);
+  const long dec = std::max(1, options.decimation);
   const Eigen::Index rows = (ticks + dec - 1) / dec;
   Trace tr;
   tr.dt = L.period;
-  tr.e_full.resize(ticks, n);
-  tr.tau_full.resize(ticks, n);
+  if (options.full_rate) {
+    tr.e_full.resize(ticks, n);
+    tr.tau_full.resize(ticks, n);
+  }
   tr.t.resize(static_cast<std::size_t>(rows));
   for (SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau}) m->resize(rows, n);
   if (law_has_surface(spec.law())) tr.s.resize(rows, n);
+  MetricsAccumulator metrics = run_metrics(I.metrics, L.period, static_cast<int>(n), ticks, I.effort_limit);
+  std::vector<double> row(static_cast<std::size_t>(2 * n));
   LaneRecorder rec;
   rec.decimation = dec;
-  rec.e_full = tr.e_full.data();
-  rec.tau_full = tr.tau_full.data();
+  rec.take = [](void* sink, const double* e, const double* tau) {
+    static_cast<MetricsAccumulator*>(sink)->push(e, tau);
+  };
+  rec.sink = &metrics;
+  rec.e_row = row.data();
+  rec.tau_row = row.data() + n;
+  rec.e_full = options.full_rate ? tr.e_full.data() : nullptr;
+  rec.tau_full = options.full_rate ? tr.tau_full.data() : nullptr;
   rec.t = tr.t.data();
   rec.q = tr.q.data();
   rec.dq = tr.dq.data();
@@ -217,7 +226,7 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, int decimation,
   g.view.recorder = &rec;
   const long chunk = std::max<long>(1, ticks / 100);  // progress every 1 %, as ClosedLoop::run
   while (g.stop[0].kind == kRunning) {
-    if (progress) progress(static_cast<double>(g.tick[0]) / static_cast<double>(ticks));
+    if (options.progress) options.progress(static_cast<double>(g.tick[0]) / static_cast<double>(ticks));
     const long before = g.group_tick;
     I.kernels->run(L, g.view, chunk);
     lane_ticks_ += (g.group_tick - before) * I.width;
@@ -230,10 +239,12 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, int decimation,
   tr.t.resize(static_cast<std::size_t>(rec.rows));
   for (SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau}) m->conservativeResize(rec.rows, n);
   if (tr.s.rows() > 0) tr.s.conservativeResize(rec.rows, n);
-  tr.e_full.conservativeResize(r.ticks, n);
-  tr.tau_full.conservativeResize(r.ticks, n);
+  if (options.full_rate) {
+    tr.e_full.conservativeResize(r.ticks, n);
+    tr.tau_full.conservativeResize(r.ticks, n);
+  }
   r.trace = std::move(tr);
-  if (r.ticks > 0) r.metrics = trace_metrics(r.trace, r.t_stop, I.metrics, I.effort_limit);
+  if (r.ticks > 0) r.metrics = metrics.finish();
   return r;
 }
 

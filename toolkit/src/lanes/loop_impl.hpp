@@ -269,9 +269,15 @@ void record_lane(const LoopView& L, const GroupView& g, const Mask<Vec<Tag>>& sk
   if (flags[l] != 0.0 || !g.loaded[l]) return;
   const long k = g.tick[l];
   for (int i = 0; i < n; ++i) {
-    r.e_full[k * n + i] = g.e[i * V + l];
-    r.tau_full[k * n + i] = g.tau[i * V + l];
+    r.e_row[i] = g.e[i * V + l];
+    r.tau_row[i] = g.tau[i * V + l];
   }
+  r.take(r.sink, r.e_row, r.tau_row);
+  if (r.e_full)
+    for (int i = 0; i < n; ++i) {
+      r.e_full[k * n + i] = r.e_row[i];
+      r.tau_full[k * n + i] = r.tau_row[i];
+    }
   if (k % r.decimation != 0) return;
   const long row = k / r.decimation;
   r.t[row] = static_cast<double>(k) * L.period;

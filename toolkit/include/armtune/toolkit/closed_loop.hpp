@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -33,6 +34,9 @@ struct CostSettings {
 struct RunOptions {
   bool record = false;  // keep the signals (metrics, timeseries); off for tuning
   int decimation = 1;   // keep every k-th tick in the decimated trace
+  // With record: also keep e and τ of every tick (Trace::e_full, tau_full; ticks × n × 16 bytes).
+  // Off, the metrics stream (MetricsAccumulator) and a run holds only its decimated trace.
+  bool full_rate = false;
   // Early termination: stop as soon as the cost's lower bound exceeds this (method.md §6.3); the
   // result is then `truncated` with J = that lower bound (> bound).
   double bound = std::numeric_limits<double>::infinity();
@@ -41,11 +45,11 @@ struct RunOptions {
   std::function<void(double)> progress;
 };
 
-// Signals of a recorded run. Full-rate e and tau (every tick) feed the metrics; the decimated
-// columns feed timeseries.csv.
+// Signals of a recorded run: the decimated columns feed timeseries.csv; full-rate e and τ only
+// with RunOptions::full_rate (the metrics are computed while the run goes).
 struct Trace {
   double dt = 0.0;
-  SampleMatrix e_full, tau_full;         // ticks × n
+  SampleMatrix e_full, tau_full;         // ticks × n with full_rate, else empty
   std::vector<double> t;                 // decimated times, s
   SampleMatrix q, dq, q_ref, e, tau, s;  // decimated, rows × n (s empty without surface)
   Eigen::Index rows = 0;
@@ -83,10 +87,11 @@ struct RunResult {
   bool diverged() const { return status == RunStatus::diverged; }
 };
 
-// The per-joint metrics of a recorded run (method.md §5) from its full-rate e and τ, with the
-// impacts before t_stop only — the one definition for ClosedLoop and the lane kernel's recorder.
-std::vector<JointMetrics> trace_metrics(const Trace& trace, double t_stop, const MetricsSettings& settings,
-                                        const Eigen::VectorXd& effort_limit);
+// The metrics accumulator of a recorded run of `ticks` ticks at period dt (method.md §5): the one
+// definition for ClosedLoop and the lane kernel's recorder. Every e and τ the run applies is
+// pushed (an impact the run does not reach has no samples and drops out).
+MetricsAccumulator run_metrics(const MetricsSettings& settings, double dt, int n, long ticks,
+                               const Eigen::VectorXd& effort_limit);
 
 // One closed loop: owns the plant (built once) and reuses it for every run. Not thread-safe:
 // give each thread its own ClosedLoop.
@@ -111,6 +116,7 @@ class ClosedLoop {
   std::unique_ptr<Plant> plant_;
   long ticks_;
   CostAccumulator accumulator_;
+  std::optional<MetricsAccumulator> metrics_stream_;  // built by the first recorded run
   // per-tick work vectors (n)
   Eigen::VectorXd q_d_, dq_d_, ddq_d_, q_meas_, dq_meas_, tau_cmd_, tau_, e_;
   Eigen::MatrixXd delay_line_;  // n × (delay + 1)

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 namespace armtune {
@@ -108,7 +109,41 @@ struct SignalView {
 };
 
 // The metrics of each joint (n entries). Throws std::invalid_argument on bad settings, dt <= 0,
-// mismatched shapes, non-finite samples, or limits of the wrong size or <= 0.
+// mismatched shapes, non-finite samples, or limits of the wrong size or <= 0. Feeds the samples to
+// a MetricsAccumulator: the two give the same bits.
 std::vector<JointMetrics> compute_metrics(const SignalView& s, const MetricsSettings& settings);
+
+// The same metrics computed while a run goes, one sample at a time (method.md §5.1), so that a
+// recorded run keeps only what its outputs need: O(n·(chattering window + impacts)) memory
+// instead of every tick's e and τ. finish() returns, bit for bit, what compute_metrics returns on
+// the samples pushed so far (the definitions above hold with N = the number of samples pushed):
+// every sum runs in sample order, and the two quantities that depend on whether a later sample
+// exists (the held-signal weight of a sample next to an impact, the chattering residual next to
+// an impact's window) are committed one sample late. The constructor allocates; reset(), push()
+// and finish() up to its returned vector do not.
+class MetricsAccumulator {
+ public:
+  // n joints; effort_limits: n values (> 0, +inf allowed) or empty; at most max_samples samples
+  // a run (bounds the chattering ring buffer; std::logic_error beyond). Throws
+  // std::invalid_argument as compute_metrics does.
+  MetricsAccumulator(const MetricsSettings& settings, double dt, Eigen::Index n, const Eigen::VectorXd& effort_limits,
+                     Eigen::Index max_samples);
+  MetricsAccumulator(MetricsAccumulator&&) noexcept;
+  MetricsAccumulator& operator=(MetricsAccumulator&&) noexcept;
+  ~MetricsAccumulator();
+
+  void reset();  // a new run: no samples
+  // Sample k = samples(): n errors (rad) and n applied torques (N·m). Throws std::invalid_argument
+  // on a non-finite value (the sample is not taken).
+  void push(const double* e, const double* tau);
+  Eigen::Index samples() const;
+  // The metrics of the samples pushed so far (n entries; zeros without samples). Pushing more
+  // samples afterwards continues the same run.
+  std::vector<JointMetrics> finish() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
 
 }  // namespace armtune

@@ -76,10 +76,10 @@ class LaneBatch {
   RunResult take(int lane);
 
   // One run of `spec` in lane 0 with its signals recorded as ClosedLoop::run records them
-  // (RunOptions::record, every `decimation`-th tick; metrics from the full-rate e and τ): what
-  // `armtune simulate` writes, with the J a tuning run computed for the same θ. Needs an idle
-  // batch (throws std::logic_error otherwise). `progress` (may be empty) gets the fraction done.
-  RunResult run_recorded(const ControllerSpec& spec, int decimation, const std::function<void(double)>& progress = {});
+  // (RunOptions::record: options.decimation, options.full_rate and options.progress as there; the
+  // metrics stream): what `armtune simulate` writes, with the J a tuning run computed for the
+  // same θ (no bound). Needs an idle batch (throws std::logic_error otherwise).
+  RunResult run_recorded(const ControllerSpec& spec, const RunOptions& options);
 
   // Lane-ticks simulated (every lane of every vector that ran) and those of running lanes: the
   // idle fraction is 1 − busy/simulated.

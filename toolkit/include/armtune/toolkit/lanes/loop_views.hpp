@@ -94,11 +94,16 @@ struct LoopView {
 
 // One vector of lanes (pointers into a LaneBatch): slots of `width` doubles unless noted.
 // The signals of one lane as ClosedLoop records them (RunOptions::record, closed_loop.hpp): e and
-// the applied τ every tick (ticks × n, for the metrics), the state, reference, error, τ and
-// surface every `decimation` ticks (rows × n; s null without a surface), row-major.
+// the applied τ every tick to `take` (the metrics accumulator's push, called with e_row and
+// tau_row: n each; a function pointer, so that the per-target kernels include no Eigen code) and,
+// with full_rate, into e_full and tau_full (ticks × n, else null); the state, reference, error, τ
+// and surface every `decimation` ticks (rows × n; s null without a surface), row-major.
 struct LaneRecorder {
   int lane = 0;  // within its vector
   long decimation = 1;
+  void (*take)(void* sink, const double* e, const double* tau) = nullptr;
+  void* sink = nullptr;
+  double *e_row = nullptr, *tau_row = nullptr;
   double *e_full = nullptr, *tau_full = nullptr;
   double *t = nullptr, *q = nullptr, *dq = nullptr, *q_ref = nullptr, *e = nullptr, *tau = nullptr, *s = nullptr;
   long rows = 0;  // decimated rows written
