@@ -67,6 +67,7 @@ RunResult run_once(const Experiment& x, long lanes, const std::function<void(dou
 int run_simulate(const SimulateOptions& o) {
   const Loaded l = load_config(o.x);
   const Experiment& x = chosen_experiment(l, o);
+  const long lanes = lanes_with_flag(l.tuning ? l.tuning->lanes : 0, o.lanes);
   const nlohmann::json settings = {{"config", nlohmann::json::parse(x.doc->to_json())},
                                    {"plant", plant_kind_to_string(x.plant.kind)},
                                    {"controller", law_to_string(x.controller)},
@@ -74,12 +75,6 @@ int run_simulate(const SimulateOptions& o) {
                                    {"parameters", params_json(x.selected(), x.nominal.dof())}};
   OutputFolder folder = OutputFolder::open(o.out, {"simulate", settings_fingerprint(settings)},
                                            FolderAccess::exclusive, o.force);
-  long lanes = l.tuning ? l.tuning->lanes : 0;
-  if (o.lanes != -1) {
-    TuningConfig t;
-    override_lanes(t, o.lanes);
-    lanes = t.lanes;
-  }
   const std::string law = law_to_string(x.controller), plant = plant_kind_to_string(x.plant.kind);
   Progress progress("simulate " + law + " on the " + plant + " plant, " +
                     std::to_string(x.scenario.horizon).substr(0, 5) + " s");

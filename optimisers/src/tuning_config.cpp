@@ -27,12 +27,14 @@ void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t 
   if (threads > 0) t.threads = static_cast<std::size_t>(threads);
 }
 
-void override_lanes(TuningConfig& t, long lanes) {
-  if (lanes == -1) return;
-  if (lanes < 0 || lanes > kMaxLanes)
-    throw ConfigError("--lanes = " + std::to_string(lanes) + ": must be in [0, " + std::to_string(kMaxLanes) +
+int lanes_with_flag(int configured, long flag) {
+  if (flag == -1) return configured;
+  if (flag < 0 || flag > kMaxLanes)
+    throw ConfigError("--lanes = " + std::to_string(flag) + ": must be in [0, " + std::to_string(kMaxLanes) +
                       "] (1 = scalar path, 0 = one vector of the widest SIMD target)");
-  t.lanes = static_cast<int>(lanes);
+  return static_cast<int>(flag);
 }
+
+void override_lanes(TuningConfig& t, long lanes) { t.lanes = lanes_with_flag(t.lanes, lanes); }
 
 }  // namespace armtune

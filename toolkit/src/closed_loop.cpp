@@ -66,6 +66,33 @@ bool ClosedLoop::out_of_bounds(const Eigen::VectorXd& q, const Eigen::VectorXd& 
   return false;
 }
 
+Trace Trace::sized(double dt, long ticks, int n, int decimation, bool surface, bool full_rate) {
+  Trace tr;
+  tr.dt = dt;
+  const long dec = std::max(1, decimation);
+  const Eigen::Index rows = (ticks + dec - 1) / dec;
+  if (full_rate) {
+    tr.e_full.setZero(ticks, n);
+    tr.tau_full.setZero(ticks, n);
+  }
+  tr.t.assign(static_cast<std::size_t>(rows), 0.0);
+  for (SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau}) m->setZero(rows, n);
+  if (surface) tr.s.setZero(rows, n);
+  return tr;
+}
+
+void Trace::trim(long ticks, Eigen::Index kept_rows) {
+  rows = kept_rows;
+  const Eigen::Index n = q.cols();
+  t.resize(static_cast<std::size_t>(kept_rows));
+  for (SampleMatrix* m : {&q, &dq, &q_ref, &e, &tau}) m->conservativeResize(kept_rows, n);
+  if (s.rows() > 0) s.conservativeResize(kept_rows, n);
+  if (e_full.rows() > 0) {
+    e_full.conservativeResize(ticks, n);
+    tau_full.conservativeResize(ticks, n);
+  }
+}
+
 MetricsAccumulator run_metrics(const MetricsSettings& settings, double dt, int n, long ticks,
                                const Eigen::VectorXd& effort_limit) {
   return MetricsAccumulator(settings, dt, n, effort_limit, ticks);
@@ -79,17 +106,9 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   RunResult r;
   const int dec = std::max(1, options.decimation);
   if (options.record) {
-    r.trace.dt = Tc;
     if (!metrics_stream_) metrics_stream_.emplace(run_metrics(metrics_, Tc, n, ticks_, true_.effort_limit));
     metrics_stream_->reset();
-    if (options.full_rate) {
-      r.trace.e_full.setZero(ticks_, n);
-      r.trace.tau_full.setZero(ticks_, n);
-    }
-    const Eigen::Index rows = (ticks_ + dec - 1) / dec;
-    r.trace.t.reserve(static_cast<std::size_t>(rows));
-    for (SampleMatrix* m : {&r.trace.q, &r.trace.dq, &r.trace.q_ref, &r.trace.e, &r.trace.tau}) m->setZero(rows, n);
-    if (law_has_surface(spec.law())) r.trace.s.setZero(rows, n);
+    r.trace = Trace::sized(Tc, ticks_, n, dec, law_has_surface(spec.law()), options.full_rate);
   }
 
   // Initial state: q(0) = q_d(0) + e(0), dq(0) = dq_d(0) + ė(0).
@@ -145,7 +164,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
       }
       if (k % dec == 0) {
         const Eigen::Index row = k / dec;
-        r.trace.t.push_back(t);
+        r.trace.t[static_cast<std::size_t>(row)] = t;
         r.trace.q.row(row) = q.transpose();
         r.trace.dq.row(row) = dq.transpose();
         r.trace.q_ref.row(row) = q_d_.transpose();
@@ -200,10 +219,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   if (r.diverged()) r.J = cost_.penalty * (2.0 - r.t_stop / T);
   if (r.truncated()) r.J = r.cost.J;
   if (options.record) {
-    if (options.full_rate && r.ticks < ticks_) {
-      r.trace.e_full.conservativeResize(r.ticks, n);
-      r.trace.tau_full.conservativeResize(r.ticks, n);
-    }
+    r.trace.trim(r.ticks, r.trace.rows);
     if (r.ticks > 0) r.metrics = metrics_stream_->finish();
   }
   return r;

@@ -191,21 +191,12 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
   Impl& I = *impl_;
   const LoopView& L = I.data.view;
   const Eigen::Index n = L.n, ticks = L.ticks;
-  const long dec = std::max(1, options.decimation);
-  const Eigen::Index rows = (ticks + dec - 1) / dec;
-  Trace tr;
-  tr.dt = L.period;
-  if (options.full_rate) {
-    tr.e_full.resize(ticks, n);
-    tr.tau_full.resize(ticks, n);
-  }
-  tr.t.resize(static_cast<std::size_t>(rows));
-  for (SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau}) m->resize(rows, n);
-  if (law_has_surface(spec.law())) tr.s.resize(rows, n);
+  Trace tr = Trace::sized(L.period, ticks, static_cast<int>(n), options.decimation, law_has_surface(spec.law()),
+                          options.full_rate);
   MetricsAccumulator metrics = run_metrics(I.metrics, L.period, static_cast<int>(n), ticks, I.effort_limit);
   std::vector<double> row(static_cast<std::size_t>(2 * n));
   LaneRecorder rec;
-  rec.decimation = dec;
+  rec.decimation = std::max(1, options.decimation);
   rec.take = [](void* sink, const double* e, const double* tau) {
     static_cast<MetricsAccumulator*>(sink)->push(e, tau);
   };
@@ -235,14 +226,7 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
   g.view.recorder = nullptr;
   I.capture(0);
   RunResult r = take(0);
-  tr.rows = rec.rows;
-  tr.t.resize(static_cast<std::size_t>(rec.rows));
-  for (SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau}) m->conservativeResize(rec.rows, n);
-  if (tr.s.rows() > 0) tr.s.conservativeResize(rec.rows, n);
-  if (options.full_rate) {
-    tr.e_full.conservativeResize(r.ticks, n);
-    tr.tau_full.conservativeResize(r.ticks, n);
-  }
+  tr.trim(r.ticks, rec.rows);
   r.trace = std::move(tr);
   if (r.ticks > 0) r.metrics = metrics.finish();
   return r;

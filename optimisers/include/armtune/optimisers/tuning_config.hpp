@@ -31,7 +31,10 @@ void override_tuning(TuningConfig& t, const std::string& optimizer, std::size_t 
 inline constexpr int kMaxLanes = 256;
 // Largest tuning.checkpoint_every (the iteration cap's order of magnitude).
 inline constexpr long kMaxCheckpointEvery = 100000000;
-// --lanes over a loaded config: -1 = keep, else in [0, kMaxLanes] (ConfigError naming the flag).
+// The lane count of a command: --lanes (`flag`; -1 = not given) over the configured one; a given
+// flag must be in [0, kMaxLanes] (ConfigError naming the flag).
+int lanes_with_flag(int configured, long flag);
+// --lanes over a loaded config: t.lanes = lanes_with_flag(t.lanes, lanes).
 void override_lanes(TuningConfig& t, long lanes);
 
 }  // namespace armtune

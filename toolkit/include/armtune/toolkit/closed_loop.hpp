@@ -53,6 +53,12 @@ struct Trace {
   std::vector<double> t;                 // decimated times, s
   SampleMatrix q, dq, q_ref, e, tau, s;  // decimated, rows × n (s empty without surface)
   Eigen::Index rows = 0;
+
+  // The buffers of a run of `ticks` ticks of n joints recording every `decimation`-th tick (s
+  // only with a `surface`, e_full and tau_full only with `full_rate`), zeroed; rows stays 0.
+  static Trace sized(double dt, long ticks, int n, int decimation, bool surface, bool full_rate);
+  // Cuts the buffers to the `ticks` ticks and `rows` decimated rows a run recorded (rows = rows).
+  void trim(long ticks, Eigen::Index rows);
 };
 
 // How a run ended (method.md §4.3, §6.3–6.4): it ran to the horizon, it failed (diverged,
