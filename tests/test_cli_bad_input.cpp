@@ -86,10 +86,14 @@ const BadInput kCases[] = {
     {"tune --config " + kPaper + " --set limits.memory_mb=inf",
      "limits.memory_mb (set with --set) = inf: must be finite"},
     {"simulate --config " + kPaper + " --set scenario.horizon=1e5",
-     "scenario.horizon = 100000: needs ~125600 MB (1 recorded run(s) of 1e+09 control ticks x 6 joints"},
+     "scenario.horizon = 100000: needs ~92501 MB (1 recorded run(s) of 1e+09 control ticks x 6 joints"},
     {"study --config " + kQuick + " --set scenario.horizon=1e5", "above limits.memory_mb = 4000"},
-    {"compare --config " + kPaper + " --set scenario.horizon=1100",
-     "scenario.horizon = 1100: needs ~4145 MB (3 recorded run(s)"},
+    {"compare --config " + kPaper + " --set scenario.horizon=2000",
+     "scenario.horizon = 2000: needs ~5551 MB (3 recorded run(s)"},
+    {"tune --config " + kPaper +
+         " --set 'controllers.rbf-iitsmc.fractional.method=\"grunwald_letnikov\"' --set scenario.horizon=1000 --threads 8",
+     "controllers.rbf-iitsmc.fractional (grunwald_letnikov, memory 0 = full): needs ~4481 MB (8 thread(s), each with "
+     "a Grünwald–Letnikov history of ~561 MB), above limits.memory_mb = 4000"},
     {"study --config " + kQuick + " --runs 1000000", "study: --runs = 1000000: must be an integer in [1, 100000]"},
 };
 
