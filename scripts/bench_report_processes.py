@@ -39,6 +39,8 @@ def measure(raw, bin_dir, reps):
     procs = {
         "simulate": [armtune, "simulate", *paper, "--out", os.path.join(tmp, "sim")],
         "simulate_lanes1": [armtune, "simulate", *paper, "--lanes", "1", "--out", os.path.join(tmp, "sim1")],
+        "simulate_rk4": [armtune, "simulate", *paper, "--set", 'plant.integrator="rk4"', "--out",
+                         os.path.join(tmp, "sim_rk4")],
         "mujoco_rk4": [mujoco, model, os.path.join(tmp, "mujoco.csv")],
         "mujoco_rk4_no_output": [mujoco, model, os.path.join(tmp, "mujoco.csv"), "--no-output"],
         "mujoco_rk4_full": [mujoco, full, os.path.join(tmp, "mujoco.csv")],
@@ -75,7 +77,8 @@ def processes_section(raw, w):
     w(f"The default (portable) build, each process started {doc['reps']} times, interleaved; medians of wall and "
       "CPU (user + sys) seconds. *simulate*: `armtune simulate --config configs/paper.toml --plant analytic` (20 s, "
       "200 000 ticks, writing `timeseries.csv` at 1 ms and `record.json`) through the lane kernel's recorded run; "
-      "*--lanes 1* the scalar path. *MuJoCo RK4*: `bench/mujoco_process.cpp`, a plain MuJoCo program on the same "
+      "*--lanes 1* the scalar path; the paper config integrates with ode3 (3 stages a step), so the RK4 row "
+      "(`--set plant.integrator=\"rk4\"`, 4 stages, as MuJoCo) is the like-for-like one. *MuJoCo RK4*: `bench/mujoco_process.cpp`, a plain MuJoCo program on the same "
       "UR3 for 20 s with a PD + bias-force law, logging the same signals at 1 ms with fprintf (and without any "
       "output); *bare* is `armtune export-mjcf --bare --timestep 1e-4 --integrator rk4` (bodies, joints and "
       "inertials: the rigid-body dynamics alone, the model of the per-step peer rows above), *full* the default "
@@ -87,6 +90,7 @@ def processes_section(raw, w):
     w("|---|---|---|---|---|")
     mj = med("mujoco_rk4")
     labels = [("simulate", "armtune simulate"), ("simulate_lanes1", "armtune simulate --lanes 1"),
+              ("simulate_rk4", "armtune simulate, RK4 plant (MuJoCo's integrator)"),
               ("mujoco_rk4", "MuJoCo RK4, bare model, logging"),
               ("mujoco_rk4_no_output", "MuJoCo RK4, bare model, no output"),
               ("mujoco_rk4_full", "MuJoCo RK4, full export, logging"),
@@ -105,6 +109,9 @@ def processes_section(raw, w):
         targets.append(("whole `armtune simulate` process ≤ 0.35× a whole MuJoCo RK4 process (bare model, wall)",
                         med("simulate") / mj, 0.35, "le", "×"))
         targets.append(("the same in CPU seconds", med("simulate", "cpu") / med("mujoco_rk4", "cpu"), 0.35, "le", "×"))
+        if "simulate_rk4" in res:
+            targets.append(("the same with armtune's RK4 plant (like for like, wall)", med("simulate_rk4") / mj, 0.35,
+                            "le", "×"))
         targets.append(("the same against MuJoCo without output", med("simulate") / med("mujoco_rk4_no_output"),
                         0.35, "le", "×"))
         if "mujoco_rk4_full" in res:

@@ -73,10 +73,19 @@ struct MetricsAccumulator::State {
       if (grid.in(kk, chatter[i].a, chatter[i].b)) return false;
     return true;
   }
+  // The deferred terms' factors, the same for every joint: the previous sample's w_excl and
+  // whether r(k − 1 − h) is a chattering sample.
+  struct Deferred {
+    double w_excl = 0.0;
+    bool chatter = false;
+  };
+  Deferred deferred() const {
+    return {k > 0 ? w_excl(k - 1) : 0.0, pending_r && chatter_sample(k - 1 - half)};
+  }
   // Adds the deferred terms of the previous sample and of r(k − 1 − h) to `j`.
-  void commit(Joint& j) const {
-    if (k > 0) j.int_excl += j.pending_abs_e * w_excl(k - 1);
-    if (pending_r && chatter_sample(k - 1 - half)) {
+  void commit(Joint& j, const Deferred& d) const {
+    if (k > 0) j.int_excl += j.pending_abs_e * d.w_excl;
+    if (d.chatter) {
       j.r_min = j.any_r ? std::min(j.r_min, j.pending_r) : j.pending_r;
       j.r_max = j.any_r ? std::max(j.r_max, j.pending_r) : j.pending_r;
       j.any_r = true;
@@ -172,7 +181,8 @@ void MetricsAccumulator::push(const double* e, const double* tau) {
     metrics_detail::window_union(S.impacts, S.confirmed, 0.0, S.settings.recovery_window, S.recov);
     for (Interval& iv : S.recov) iv.a = std::max(iv.a, S.settings.t_ss);
   }
-  for (Joint& j : S.joints) S.commit(j);
+  const State::Deferred d = S.deferred();
+  for (Joint& j : S.joints) S.commit(j, d);
   S.pending_r = false;
   const double tk = S.grid.t(k), dt = S.grid.dt;
   const bool ss = S.grid.at_or_after(k, S.settings.t_ss);
@@ -229,9 +239,10 @@ std::vector<JointMetrics> MetricsAccumulator::finish() const {
   double excl_length = std::max(0.0, T - t_ss);
   for (const Interval& iv : S.recov) excl_length -= overlap(iv.a, iv.b, t_ss, T);
   const bool has_excl_window = excl_length > S.grid.eps;
+  const State::Deferred d = S.deferred();
   for (Eigen::Index i = 0; i < S.n; ++i) {
     Joint j = S.joints[static_cast<std::size_t>(i)];
-    S.commit(j);  // no sample follows the last one
+    S.commit(j, d);  // no sample follows the last one
     S.close_region(j);
     JointMetrics& r = j.r;
     r.rms_e = std::sqrt(j.sum_sq / static_cast<double>(N));
