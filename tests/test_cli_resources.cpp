@@ -38,13 +38,21 @@ TEST(CliResources, ThreadCreationFailureIsACleanError) {
 }
 
 TEST(CliResources, AnOverlongHorizonIsRefusedBeforeItIsAllocated) {
-  // With 2 GB of address space, allocating the 125 GB trace would end in std::bad_alloc (exit 1,
-  // "error: std::bad_alloc"); the estimate refuses first, with exit 2 naming the key.
-  const CliOutput r = run_shell("ulimit -v 2000000; " + armtune_bin() + " simulate --config '" + kSrc +
+  // With 2 GB of address space, allocating the 92 GB trace would end in std::bad_alloc (exit 1,
+  // "error: std::bad_alloc"); the estimate refuses first, with exit 2 naming the key. Under
+  // AddressSanitizer, whose shadow memory needs terabytes of address space, the run goes without
+  // the limit (ASan stops the process on an allocation that large, so exit 2 still shows the
+  // refusal came first).
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string limit;
+#else
+  const std::string limit = "ulimit -v 2000000; ";
+#endif
+  const CliOutput r = run_shell(limit + armtune_bin() + " simulate --config '" + kSrc +
                                     "/configs/paper.toml' --plant analytic --set scenario.horizon=1e5 --out long",
                                 "long");
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("scenario.horizon = 100000: needs ~125600 MB"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("scenario.horizon = 100000: needs ~92501 MB"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(scratch_dir() / "long"));
 }
 
