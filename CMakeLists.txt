@@ -86,12 +86,15 @@ foreach(src ${armtune_lane_srcs})
   set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS "${opts}")
 endforeach()
 
-# Version and git revision, baked into run records and `armtune --version`.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  OUTPUT_VARIABLE ARMTUNE_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ARMTUNE_GIT_REV)
-  set(ARMTUNE_GIT_REV "unknown")
-endif()
+# Version (configure time) and git revision (every build: cmake/git_revision.cmake writes
+# generated/git_revision.cpp when HEAD or the tree's cleanliness changed), for run records and
+# `armtune --version`.
+set(ARMTUNE_GIT_REVISION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/git_revision.cpp)
+add_custom_target(armtune_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${ARMTUNE_GIT_REVISION_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${ARMTUNE_GIT_REVISION_CPP}
+  COMMENT "git revision" VERBATIM)
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/armtune/version.hpp @ONLY)
 
 # Dependencies point one way: config <- plants <- toolkit <- optimisers <- analysis <- cli.
@@ -101,6 +104,8 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/armtun
 # (docs/testing.md, tests/test_config_fuzz_regressions.cpp) before it reaches armtune's code.
 armtune_add_module(config PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
 target_include_directories(armtune_config PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+target_sources(armtune_config PRIVATE ${ARMTUNE_GIT_REVISION_CPP})
+add_dependencies(armtune_config armtune_git_revision)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/armtune/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armtune)
 armtune_add_module(plants PUBLIC armtune_config Eigen3::Eigen PRIVATE PkgConfig::ODE Threads::Threads urdfdom::urdfdom_model)
 # The URDF side table's defaults (configs/arms/urdf-defaults.toml) are compiled into the plants

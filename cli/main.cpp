@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   using namespace armtune::cli;
   CLI::App app{"armtune: simulate, tune and analyse sliding-mode controllers of robot arms"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("armtune ") + armtune::kVersion);
+  app.set_version_flag("--version", std::string("armtune ") + armtune::kVersion + " (" + armtune::git_revision() + ")");
   // a bad option is one line like a bad config value (the house rule), without CLI11's help hint
   app.failure_message([](const CLI::App*, const CLI::Error& e) { return std::string("armtune: ") + e.what() + "\n"; });
   Registry reg{&app, {}};

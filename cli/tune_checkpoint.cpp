@@ -210,7 +210,7 @@ std::string tune_fingerprint(const Loaded& l, const TuningConfig& t, std::uint64
   return settings_fingerprint(run_settings(l.x, t, extra));
 }
 
-std::string tune_build() { return std::string("armtune ") + kVersion + " (" + kGitRevision + ")"; }
+std::string tune_build() { return std::string("armtune ") + kVersion + " (" + git_revision() + ")"; }
 
 std::string checkpoint_json(const TuneInvocation& inv, const std::string& fingerprint, const std::string& optimizer,
                             const std::string& kernel, std::size_t dimension, const CostCounters& counters,

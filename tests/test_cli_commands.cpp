@@ -105,6 +105,17 @@ TEST(CliDynamics, JsonHasTheModelAndEqualsTheDynamicsComputedHere) {
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(tj[i], sum[i], 1e-10 * (1.0 + std::abs(sum[i])));
 }
 
+// The revision in `--version` (and in every record's versions.git_revision) is the source tree's
+// HEAD at build time, not at configure time: a binary rebuilt after a commit names the new commit.
+TEST(CliVersion, NamesTheRevisionTheBinaryWasBuiltFrom) {
+  const test::CliOutput head = test::run_shell("git -C '" + kSource + "' rev-parse --short=12 HEAD", "git_head");
+  if (head.code != 0 || head.out.size() < 12) GTEST_SKIP() << "the source tree is not a git checkout";
+  const std::string rev = head.out.substr(0, 12);
+  const test::CliOutput v = test::run_cli("--version", "version");
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(v.out.find("(" + rev), std::string::npos) << v.out << " does not name HEAD " << rev;
+}
+
 TEST(CliDynamics, BadInputExitsWithCode2) {
   test::CliOutput o = test::run_cli("dynamics --arm '" + kArm + "' --q 0.1,0.2 --json", "dyn_short_q");
   EXPECT_EQ(o.code, 2);

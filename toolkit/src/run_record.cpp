@@ -43,7 +43,7 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 nlohmann::json versions_json() {
   nlohmann::json v;
   v["armtune"] = kVersion;
-  v["git_revision"] = kGitRevision;
+  v["git_revision"] = git_revision();
   v["compiler"] = std::string("g++ ") + __VERSION__;
   v["eigen"] = eigen_library_version();
   v["ode"] = ode_library_version();
