@@ -1,7 +1,8 @@
 // armtune evaluate: J and the per-joint metric summary at every point of a CSV (issue 13) — for
 // designs of experiments and for checking points found elsewhere. J goes through the same kernel
 // as `armtune tune` (SIMD lanes unless --lanes 1, docs/lanes.md), so a tuned θ gets the bits the
-// tuner saw; the status and the metrics come from the scalar path's recorded run of each row.
+// tuner saw; the status, the metrics and J come from one recorded run of each row on that kernel
+// (an ensemble's J aggregates every member's run, the status and metrics are the first member's).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -147,27 +148,33 @@ int run_evaluate(const EvaluateOptions& o) {
   check_recorded_runs(l.x, threads);  // each thread records a row's run (its metrics)
   std::optional<OutputFolder> folder;
   if (!o.out.empty()) {
-    const nlohmann::json settings = {{"run", run_settings(l.x, t, {{"normalised", o.normalised}})},
+    nlohmann::json extra = {{"normalised", o.normalised}};
+    if (l.ensemble.configured()) extra["ensemble"] = ensemble_settings(l.ensemble);
+    const nlohmann::json settings = {{"run", run_settings(l.x, t, extra)},
                                      {"points", std::vector<double>(points.begin(), points.end())}};
     folder.emplace(
         OutputFolder::open(o.out, {"evaluate", settings_fingerprint(settings)}, FolderAccess::exclusive, o.force));
   }
-  TuningCost cost(l.x, t.space, threads);
+  // The tuner's cost: with [tuning.ensemble], J aggregates its members (method.md §6.6).
+  TuningCost cost(l.x, l.ensemble.experiments(l.x), l.ensemble.aggregate, t.space, threads);
   cost.use_lanes(t.lanes);
-  std::vector<Evaluation> J(count);
-  const std::vector<double> bounds(count, std::numeric_limits<double>::infinity());
-  BatchEvaluator(cost, threads).evaluate(points.data(), bounds.data(), count, J.data());
-  // The status and metrics of each row: the scalar path's recorded run (signals dropped).
+  // Each row's run of the experiment's scenario, recorded for its metrics (signals dropped), on
+  // the kernel of the tuner (TuningCost::run_recorded): its status, metrics and J come from one
+  // run, and that J is the bits a tuning run computed for the row.
   std::vector<RunResult> runs(count);
-  std::vector<ClosedLoop> loops;
-  for (std::size_t w = 0; w < threads; ++w) loops.push_back(l.x.make_loop());
   ParallelRunner(threads).run(count, [&](std::size_t i, std::size_t w) {
     RunOptions ro;
     ro.record = true;
     ro.decimation = l.x.decimation;
-    runs[i] = loops[w].run(cost.spec_at(points.data() + i * D), ro);
+    runs[i] = cost.run_recorded(0, w, cost.spec_at(points.data() + i * D), ro);
     runs[i].trace = Trace{};
   });
+  std::vector<Evaluation> J(count);
+  for (std::size_t i = 0; i < count; ++i) J[i].value = runs[i].J;
+  if (cost.members() > 1) {  // an ensemble's J aggregates every member (method.md §6.6)
+    const std::vector<double> bounds(count, std::numeric_limits<double>::infinity());
+    BatchEvaluator(cost, threads).evaluate(points.data(), bounds.data(), count, J.data());
+  }
   const std::string csv = evaluations_csv(J, runs, l.x.nominal.dof());
   if (o.out.empty()) {
     std::fputs(csv.c_str(), stdout);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -70,6 +71,26 @@ TEST(CliEnsemble, TunedJIsTheAggregateAndSimulateMemberReproducesEachJ) {
     EXPECT_EQ(sr["cost"]["J"].get<double>(), e["members"][k]["J"].get<double>()) << k;
     EXPECT_EQ(sr["member"]["name"], e["members"][k]["name"]);
   }
+
+  // evaluate at the tuned point gives the ensemble's J, bit for bit (the members' aggregate).
+  {
+    std::ofstream pts(scratch_dir() / "best.csv");
+    char buf[40];
+    bool first = true;
+    for (const nlohmann::json& v : rec["best_x_normalised"]) {
+      std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
+      pts << (first ? "" : ",") << buf;
+      first = false;
+    }
+    pts << "\n";
+  }
+  const CliOutput ev = run_cli("evaluate --normalised --points best.csv --config " + kConfig +
+                                   kShort.substr(0, kShort.find(" --set tuning")),
+                               "evaluate");
+  ASSERT_EQ(ev.code, 0) << ev.err;
+  const std::vector<std::string> ev_lines = lines(ev.out);
+  ASSERT_GE(ev_lines.size(), 2u);
+  EXPECT_EQ(std::stod(split_csv(ev_lines[1])[1]), best) << ev.out;
 
   // the same seed at 2 threads: identical live log (elapsed time aside) and result
   const CliOutput t2 = run_cli("tune --config " + kConfig + kShort + " --threads 2 --out e2", "tune2");

@@ -84,7 +84,7 @@ TEST(TuningCostLanes, SameBitsAtEveryLaneAndThreadCount) {
     const Evaluation e = reference.evaluate(p.x.data() + i * t.space.dimension(), p.bounds[i], 1);
     EXPECT_EQ(std::memcmp(&e.value, &want[i].value, sizeof(double)), 0) << i;
   }
-  // The best run's J is the lanes' J bit for bit; its metrics come from the scalar recorded run.
+  // The best run (one recorded lane run): J is the lanes' J bit for bit, with its metrics.
   const RunResult best = reference.evaluate_detailed(p.x.data());
   EXPECT_EQ(std::memcmp(&best.J, &want[0].value, sizeof(double)), 0);
   EXPECT_FALSE(best.metrics.empty());

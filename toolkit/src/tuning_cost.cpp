@@ -120,20 +120,11 @@ Evaluation TuningCost::evaluate(const double* x, double bound, std::size_t worke
   return out;
 }
 
-// With lanes on, the recorded scalar run gives the signals and metrics, the lane kernel J and the
-// cost terms (the bits every evaluation saw; they agree with the scalar run's to rounding).
 RunResult TuningCost::evaluate_detailed(const double* x) const {
   RunOptions options;
   options.record = true;
   options.decimation = members_.front()->decimation;
-  const ControllerSpec spec = spec_at(x);
-  RunResult r = loops_.front().front()->run(spec, options);
-  if (!lanes_.empty()) {
-    const RunResult exact = run_exact(0, spec);
-    r.J = exact.J;
-    r.cost = exact.cost;
-  }
-  return r;
+  return run_recorded(0, 0, spec_at(x), options);
 }
 
 std::vector<RunResult> TuningCost::evaluate_members(const double* x) const {
@@ -143,12 +134,7 @@ std::vector<RunResult> TuningCost::evaluate_members(const double* x) const {
     RunOptions options;
     options.record = true;
     options.decimation = members_[k]->decimation;
-    out.push_back(loops_.front()[k]->run(spec, options));
-    if (!lanes_.empty()) {
-      const RunResult exact = run_exact(k, spec);
-      out.back().J = exact.J;
-      out.back().cost = exact.cost;
-    }
+    out.push_back(run_recorded(k, 0, spec, options));
   }
   return out;
 }

@@ -57,13 +57,14 @@ int TuningCost::lanes() const {
   return lanes_.front()->batch.front()->lanes();
 }
 
-RunResult TuningCost::run_exact(std::size_t member, const ControllerSpec& spec) const {
-  lanes::LaneBatch* b = lanes_.empty() ? nullptr : lanes_.front()->batch[member].get();
-  if (!b) return loops_.front()[member]->run(spec, RunOptions{});
-  b->load(0, spec);
-  for (;;)
-    for (int lane : b->advance())
-      if (lane == 0) return b->take(0);
+RunResult TuningCost::run_recorded(std::size_t member, std::size_t worker, const ControllerSpec& spec,
+                                   const RunOptions& options) const {
+  if (member >= members_.size() || worker >= loops_.size())
+    throw std::out_of_range("TuningCost::run_recorded: member or worker index out of range");
+  RunOptions o = options;
+  o.bound = std::numeric_limits<double>::infinity();
+  lanes::LaneBatch* b = lanes_.empty() ? nullptr : lanes_[worker]->batch[member].get();
+  return b ? b->run_recorded(spec, o) : loops_[worker][member]->run(spec, o);
 }
 
 void TuningCost::evaluate_queue(PointQueue& queue, std::size_t worker) const {

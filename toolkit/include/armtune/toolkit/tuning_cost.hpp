@@ -62,16 +62,20 @@ class TuningCost final : public Objective {
   // the bound and is a lower bound of J). A failed run (divergence, non-finite values, a state
   // bound, the ceiling) costs the penalty.
   Evaluation evaluate(const double* x, double bound, std::size_t worker) const override;
-  // The full run of member 0 at x with signals and metrics (worker 0; not concurrent with evaluate).
+  // The full run of member 0 at x with signals and metrics (worker 0; not concurrent with evaluate):
+  // run_recorded's one run, so its J is evaluate(x, +inf)'s bits for a single member.
   RunResult evaluate_detailed(const double* x) const;
   // Every member's full run at x, recorded, in member order (worker 0); aggregate_costs of their J
   // is evaluate(x, +inf)'s value, bit for bit.
   std::vector<RunResult> evaluate_members(const double* x) const;
   // The controller spec at x.
   ControllerSpec spec_at(const double* x) const;
-  // Member k's J through the lanes when they are on (a one-lane batch run), else the scalar
-  // path: the value evaluate() aggregates (worker 0).
-  RunResult run_exact(std::size_t member, const ControllerSpec& spec) const;
+  // One recorded run of member k (options as ClosedLoop::run; no bound) on worker w's kernel: lane
+  // 0 of its lane batch when lanes are on and the member runs in lanes (LaneBatch::run_recorded),
+  // else its scalar loop. Signals, metrics, status and J all come from that one run, and J is the
+  // value evaluate() aggregates. Not concurrent with another call on the same worker.
+  RunResult run_recorded(std::size_t member, std::size_t worker, const ControllerSpec& spec,
+                         const RunOptions& options) const;
 
   const ParameterSpace& space() const { return space_; }
   std::size_t members() const { return members_.size(); }
