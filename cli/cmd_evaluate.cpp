@@ -1,8 +1,9 @@
 // armtune evaluate: J and the per-joint metric summary at every point of a CSV (issue 13) — for
 // designs of experiments and for checking points found elsewhere. J goes through the same kernel
 // as `armtune tune` (SIMD lanes unless --lanes 1, docs/lanes.md), so a tuned θ gets the bits the
-// tuner saw; the status, the metrics and J come from one recorded run of each row on that kernel
-// (an ensemble's J aggregates every member's run, the status and metrics are the first member's).
+// tuner saw; the status, the metrics and J come from one run of each row on that kernel, in lanes
+// with every lane streaming its metrics (an ensemble's J aggregates every member's run, the status
+// and metrics are the first member's).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -15,6 +16,7 @@
 
 #include "armtune/config/format.hpp"
 #include "armtune/optimisers/batch_evaluator.hpp"
+#include "armtune/toolkit/lanes/lane_batch.hpp"
 #include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "armtune/toolkit/tuning_cost.hpp"
@@ -158,17 +160,33 @@ int run_evaluate(const EvaluateOptions& o) {
   // The tuner's cost: with [tuning.ensemble], J aggregates its members (method.md §6.6).
   TuningCost cost(l.x, l.ensemble.experiments(l.x), l.ensemble.aggregate, t.space, threads);
   cost.use_lanes(t.lanes);
-  // Each row's run of the experiment's scenario, recorded for its metrics (signals dropped), on
-  // the kernel of the tuner (TuningCost::run_recorded): its status, metrics and J come from one
-  // run, and that J is the bits a tuning run computed for the row.
+  // Each row's run of the experiment's scenario with its metrics, on the tuner's kernel: its
+  // status, metrics and J come from one run, and that J is the bits a tuning run computed for the
+  // row. In lanes, every lane of a thread's batch streams its run's metrics (LaneOptions::metrics)
+  // and a lane that ends takes the thread's next row; else the scalar path's recorded runs.
   std::vector<RunResult> runs(count);
-  ParallelRunner(threads).run(count, [&](std::size_t i, std::size_t w) {
-    RunOptions ro;
-    ro.record = true;
-    ro.decimation = l.x.decimation;
-    runs[i] = cost.run_recorded(0, w, cost.spec_at(points.data() + i * D), ro);
-    runs[i].trace = Trace{};
-  });
+  const ControllerSpec& prototype = l.x.selected();
+  if (cost.simd_target() != "scalar" && lanes::lanes_unsupported(l.x.plant, prototype).empty()) {
+    ParallelRunner(threads).run(threads, [&](std::size_t w, std::size_t) {
+      lanes::LaneOptions options;
+      options.lanes = static_cast<int>(t.lanes);
+      options.metrics = true;
+      lanes::LaneBatch batch(l.x.nominal, l.x.true_model, l.x.scenario, l.x.plant, l.x.metrics, l.x.cost, prototype,
+                             options);
+      std::vector<ControllerSpec> specs;
+      for (std::size_t i = w; i < count; i += threads) specs.push_back(cost.spec_at(points.data() + i * D));
+      std::vector<RunResult> mine = lanes::run_all(batch, specs);
+      for (std::size_t k = 0; k < mine.size(); ++k) runs[w + k * threads] = std::move(mine[k]);
+    });
+  } else {
+    ParallelRunner(threads).run(count, [&](std::size_t i, std::size_t w) {
+      RunOptions ro;
+      ro.record = true;
+      ro.decimation = l.x.decimation;
+      runs[i] = cost.run_recorded(0, w, cost.spec_at(points.data() + i * D), ro);
+      runs[i].trace = Trace{};
+    });
+  }
   std::vector<Evaluation> J(count);
   for (std::size_t i = 0; i < count; ++i) J[i].value = runs[i].J;
   if (cost.members() > 1) {  // an ensemble's J aggregates every member (method.md §6.6)

@@ -118,5 +118,48 @@ TEST(LanesRecorded, ARunStoppedByAStateBound) {
   expect_recorded_agrees(x, spec, 10, 1e-8);
 }
 
+// LaneOptions::metrics (armtune evaluate): every lane of a refilled batch streams the metrics of
+// its own run — the bits run_recorded computes for that θ alone in lane 0, whatever ran beside it
+// and whichever lane it ran in — with the same J, status and stop; one run diverges.
+TEST(LanesRecorded, EveryLaneStreamsTheMetricsOfItsOwnRun) {
+  const Experiment x =
+      load_short("paper.toml", 0.3, {"scenario.impact=[{time=0.1, amplitude=[5,5,2,0.2,0.2,0.05], duration=0.0}]"});
+  const ControllerSpec base = x.controllers.at(Law::rbf_iitsmc);
+  std::vector<ControllerSpec> specs;
+  for (int k = 0; k < 11; ++k) {
+    ControllerSpec s = base;
+    auto& p = std::get<RbfIitsmcParams>(s.params);
+    p.kp *= 0.5 + 0.15 * k;
+    p.ki *= 1.5 - 0.1 * k;
+    p.K *= 1.0 + 0.2 * (k % 3);
+    if (k == 6) p.ki *= 1e9;  // diverges
+    specs.push_back(s);
+  }
+  lanes::LaneOptions options;
+  options.metrics = true;
+  options.lanes = 4;  // fewer lanes than specs: lanes are refilled mid-batch
+  lanes::LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, base, options);
+  const std::vector<RunResult> got = lanes::run_all(batch, specs);
+  ASSERT_EQ(got.size(), specs.size());
+  int diverged = 0;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    SCOPED_TRACE("spec " + std::to_string(k));
+    lanes::LaneBatch alone(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, base);
+    RunOptions ro;
+    ro.decimation = 10;
+    const RunResult want = alone.run_recorded(specs[k], ro);
+    EXPECT_EQ(got[k].J, want.J);
+    EXPECT_EQ(got[k].status, want.status);
+    EXPECT_EQ(got[k].ticks, want.ticks);
+    ASSERT_FALSE(got[k].metrics.empty());
+    test::expect_same_metrics(got[k].metrics, want.metrics, "lane stream against run_recorded");
+    diverged += got[k].diverged() ? 1 : 0;
+  }
+  EXPECT_EQ(diverged, 1) << "spec 6 must diverge, the others not";
+  // Without the option a lane's result carries no metrics.
+  lanes::LaneBatch plain(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, base);
+  EXPECT_TRUE(lanes::run_all(plain, {specs[0]}).front().metrics.empty());
+}
+
 }  // namespace
 }  // namespace armtune

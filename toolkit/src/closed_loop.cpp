@@ -93,11 +93,6 @@ void Trace::trim(long ticks, Eigen::Index kept_rows) {
   }
 }
 
-MetricsAccumulator run_metrics(const MetricsSettings& settings, double dt, int n, long ticks,
-                               const Eigen::VectorXd& effort_limit) {
-  return MetricsAccumulator(settings, dt, n, effort_limit, ticks);
-}
-
 RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options) {
   const int n = nominal_.dof();
   const double Tc = scenario_.control_period;
@@ -106,7 +101,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   RunResult r;
   const int dec = std::max(1, options.decimation);
   if (options.record) {
-    if (!metrics_stream_) metrics_stream_.emplace(run_metrics(metrics_, Tc, n, ticks_, true_.effort_limit));
+    if (!metrics_stream_) metrics_stream_.emplace(metrics_, Tc, n, true_.effort_limit, ticks_);
     metrics_stream_->reset();
     r.trace = Trace::sized(Tc, ticks_, n, dec, law_has_surface(spec.law()), options.full_rate);
   }

@@ -18,6 +18,11 @@ namespace armtune::lanes {
 namespace {
 
 // ClosedLoop's wording of a state bound.
+// A LaneRecorder's take: the tick's e and τ into the metrics stream.
+void push_metrics(void* sink, const double* e, const double* tau) {
+  static_cast<MetricsAccumulator*>(sink)->push(e, tau);
+}
+
 std::string joint_reason(const char* what, int i, double value, double limit) {
   std::ostringstream os;
   os.precision(4);
@@ -39,6 +44,14 @@ struct LaneBatch::Impl {
   std::vector<StopRecord> ended;  // the record of each lane whose result waits for take()
   std::vector<char> has_result;
   std::vector<int> finished;
+  // LaneOptions::metrics: lane l's metrics stream, fed by its recorder (no decimated columns).
+  struct LaneMetrics {
+    MetricsAccumulator acc;
+    std::vector<double> row;  // the tick's e and τ
+    LaneRecorder rec;
+  };
+  std::vector<std::unique_ptr<LaneMetrics>> lane_metrics;  // [lane]; empty without
+  std::vector<std::vector<LaneRecorder*>> recorders;       // [vector][lane of the vector]
 
   Group& group_of(int lane) { return *groups[static_cast<std::size_t>(lane / width)]; }
   void capture(int lane);
@@ -65,6 +78,22 @@ LaneBatch::LaneBatch(const ArmModel& nominal, const ArmModel& true_model, const 
   I.ended.resize(static_cast<std::size_t>(W));
   I.has_result.assign(static_cast<std::size_t>(W), 0);
   I.finished.reserve(static_cast<std::size_t>(W));
+  I.recorders.assign(static_cast<std::size_t>(count), std::vector<LaneRecorder*>(static_cast<std::size_t>(I.width)));
+  if (options.metrics)
+    for (int l = 0; l < W; ++l) {
+      auto m = std::unique_ptr<Impl::LaneMetrics>(new Impl::LaneMetrics{
+          MetricsAccumulator(metrics, L.period, L.n, true_model.effort_limit, L.ticks),
+          std::vector<double>(static_cast<std::size_t>(2 * L.n)), LaneRecorder{}});
+      m->rec.take = push_metrics;
+      m->rec.sink = &m->acc;
+      m->rec.e_row = m->row.data();
+      m->rec.tau_row = m->row.data() + L.n;
+      I.recorders[static_cast<std::size_t>(l / I.width)][static_cast<std::size_t>(l % I.width)] = &m->rec;
+      I.lane_metrics.push_back(std::move(m));
+    }
+  for (int g = 0; g < count; ++g)
+    I.groups[static_cast<std::size_t>(g)]->view.recorders =
+        options.metrics ? I.recorders[static_cast<std::size_t>(g)].data() : nullptr;
   // Idle lanes run the prototype, so that they compute finite values until refilled.
   for (int l = 0; l < W; ++l) {
     Group& g = I.group_of(l);
@@ -100,6 +129,7 @@ void LaneBatch::load(int lane, const ControllerSpec& spec, double bound) {
   write_lane_parameters(spec, I.data.view.law, I.data.view.period, g.view.params, I.width, l);
   g.view.bound[l] = bound;
   I.kernels->setup(I.data.view, g.view, l);
+  if (!I.lane_metrics.empty()) I.lane_metrics[static_cast<std::size_t>(lane)]->acc.reset();
   g.loaded[static_cast<std::size_t>(l)] = 1;
 }
 
@@ -183,7 +213,9 @@ RunResult LaneBatch::take(int lane) {
   if (lane < 0 || lane >= lanes() || !impl_->has_result[static_cast<std::size_t>(lane)])
     throw std::logic_error("LaneBatch::take: lane " + std::to_string(lane) + " has no result");
   impl_->has_result[static_cast<std::size_t>(lane)] = 0;
-  return impl_->result_of(impl_->ended[static_cast<std::size_t>(lane)]);
+  RunResult r = impl_->result_of(impl_->ended[static_cast<std::size_t>(lane)]);
+  if (!impl_->lane_metrics.empty() && r.ticks > 0) r.metrics = impl_->lane_metrics[static_cast<std::size_t>(lane)]->acc.finish();
+  return r;
 }
 
 RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& options) {
@@ -193,13 +225,11 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
   const Eigen::Index n = L.n, ticks = L.ticks;
   Trace tr = Trace::sized(L.period, ticks, static_cast<int>(n), options.decimation, law_has_surface(spec.law()),
                           options.full_rate);
-  MetricsAccumulator metrics = run_metrics(I.metrics, L.period, static_cast<int>(n), ticks, I.effort_limit);
+  MetricsAccumulator metrics(I.metrics, L.period, n, I.effort_limit, ticks);
   std::vector<double> row(static_cast<std::size_t>(2 * n));
   LaneRecorder rec;
   rec.decimation = std::max(1, options.decimation);
-  rec.take = [](void* sink, const double* e, const double* tau) {
-    static_cast<MetricsAccumulator*>(sink)->push(e, tau);
-  };
+  rec.take = push_metrics;
   rec.sink = &metrics;
   rec.e_row = row.data();
   rec.tau_row = row.data() + n;
@@ -214,7 +244,9 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
   rec.s = tr.s.rows() > 0 ? tr.s.data() : nullptr;
   load(0, spec);
   Group& g = I.group_of(0);
-  g.view.recorder = &rec;
+  LaneRecorder* const streaming = I.recorders[0][0];  // lane 0's metrics stream, if any
+  I.recorders[0][0] = &rec;
+  g.view.recorders = I.recorders[0].data();
   const long chunk = std::max<long>(1, ticks / 100);  // progress every 1 %, as ClosedLoop::run
   while (g.stop[0].kind == kRunning) {
     if (options.progress) options.progress(static_cast<double>(g.tick[0]) / static_cast<double>(ticks));
@@ -223,9 +255,11 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
     lane_ticks_ += (g.group_tick - before) * I.width;
     busy_lane_ticks_ += g.group_tick - before;
   }
-  g.view.recorder = nullptr;
+  I.recorders[0][0] = streaming;
+  g.view.recorders = I.lane_metrics.empty() ? nullptr : I.recorders[0].data();
   I.capture(0);
-  RunResult r = take(0);
+  I.has_result[0] = 0;  // take(0) without lane 0's metrics stream, which this run bypassed
+  RunResult r = I.result_of(I.ended[0]);
   tr.trim(r.ticks, rec.rows);
   r.trace = std::move(tr);
   if (r.ticks > 0) r.metrics = metrics.finish();

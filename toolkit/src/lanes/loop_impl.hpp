@@ -257,39 +257,42 @@ Mask<Vec<Tag>> horizon_checks(const LoopView& L, const GroupView& g, const Clock
   return last;
 }
 
-// The recorded lane's signals of this tick, at the point ClosedLoop::run records them: after the
+// The recorded lanes' signals of this tick, at the point ClosedLoop::run records them: after the
 // torque check, before the cost's bound checks and the plant step (skip: lanes stopped before).
 template <class Tag>
-void record_lane(const LoopView& L, const GroupView& g, const Mask<Vec<Tag>>& skip) {
+void record_lanes(const LoopView& L, const GroupView& g, const Mask<Vec<Tag>>& skip) {
   constexpr int V = static_cast<int>(Vec<Tag>::size);
   alignas(64) double flags[V];
   flags_of<Vec<Tag>>(skip, flags);
-  LaneRecorder& r = *g.recorder;
-  const int l = r.lane, n = L.n;
-  if (flags[l] != 0.0 || !g.loaded[l]) return;
-  const long k = g.tick[l];
-  for (int i = 0; i < n; ++i) {
-    r.e_row[i] = g.e[i * V + l];
-    r.tau_row[i] = g.tau[i * V + l];
-  }
-  r.take(r.sink, r.e_row, r.tau_row);
-  if (r.e_full)
+  const int n = L.n;
+  for (int l = 0; l < V; ++l) {
+    LaneRecorder* const rp = g.recorders[l];
+    if (!rp || flags[l] != 0.0 || !g.loaded[l]) continue;
+    LaneRecorder& r = *rp;
+    const long k = g.tick[l];
     for (int i = 0; i < n; ++i) {
-      r.e_full[k * n + i] = r.e_row[i];
-      r.tau_full[k * n + i] = r.tau_row[i];
+      r.e_row[i] = g.e[i * V + l];
+      r.tau_row[i] = g.tau[i * V + l];
     }
-  if (k % r.decimation != 0) return;
-  const long row = k / r.decimation;
-  r.t[row] = static_cast<double>(k) * L.period;
-  for (int i = 0; i < n; ++i) {
-    r.q[row * n + i] = g.q[i * V + l];
-    r.dq[row * n + i] = g.dq[i * V + l];
-    r.q_ref[row * n + i] = g.q_d[i * V + l];
-    r.e[row * n + i] = g.e[i * V + l];
-    r.tau[row * n + i] = g.tau[i * V + l];
-    if (r.s) r.s[row * n + i] = g.s[i * V + l];
+    r.take(r.sink, r.e_row, r.tau_row);
+    if (r.e_full)
+      for (int i = 0; i < n; ++i) {
+        r.e_full[k * n + i] = r.e_row[i];
+        r.tau_full[k * n + i] = r.tau_row[i];
+      }
+    if (!r.t || k % r.decimation != 0) continue;
+    const long row = k / r.decimation;
+    r.t[row] = static_cast<double>(k) * L.period;
+    for (int i = 0; i < n; ++i) {
+      r.q[row * n + i] = g.q[i * V + l];
+      r.dq[row * n + i] = g.dq[i * V + l];
+      r.q_ref[row * n + i] = g.q_d[i * V + l];
+      r.e[row * n + i] = g.e[i * V + l];
+      r.tau[row * n + i] = g.tau[i * V + l];
+      if (r.s) r.s[row * n + i] = g.s[i * V + l];
+    }
+    r.rows = row + 1;
   }
-  r.rows = row + 1;
 }
 
 }  // namespace detail
@@ -317,7 +320,7 @@ int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
       store(g.e, i, load<B>(g.q, i) - load<B>(g.q_d, i));
       torque_ok = torque_ok && finite(load<B>(g.tau, i));
     }
-    if (g.recorder) detail::record_lane<Tag>(L, g, done || !torque_ok);
+    if (g.recorders) detail::record_lanes<Tag>(L, g, done || !torque_ok);
     B terms[5];
     if (xsimd::any(!done && !torque_ok)) {
       detail::cost_weighted<Tag>(L, g, false, terms);

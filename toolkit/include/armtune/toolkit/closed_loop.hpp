@@ -93,12 +93,6 @@ struct RunResult {
   bool diverged() const { return status == RunStatus::diverged; }
 };
 
-// The metrics accumulator of a recorded run of `ticks` ticks at period dt (method.md §5): the one
-// definition for ClosedLoop and the lane kernel's recorder. Every e and τ the run applies is
-// pushed (an impact the run does not reach has no samples and drops out).
-MetricsAccumulator run_metrics(const MetricsSettings& settings, double dt, int n, long ticks,
-                               const Eigen::VectorXd& effort_limit);
-
 // One closed loop: owns the plant (built once) and reuses it for every run. Not thread-safe:
 // give each thread its own ClosedLoop.
 class ClosedLoop {

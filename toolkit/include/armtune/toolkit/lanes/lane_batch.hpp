@@ -41,6 +41,9 @@ struct LaneOptions {
   int lanes = 0;               // lanes of the batch; 0 = one vector of the target; rounded up to whole vectors
   std::string target;          // "" = the widest this CPU runs, else "sse2" | "avx2" | "avx512"
   int bound_check_ticks = 64;  // as RunOptions::bound_check_ticks
+  // Every lane streams its run's metrics (method.md §5, MetricsAccumulator) and take() returns
+  // them: the metrics ClosedLoop::run records, at the lanes' throughput (armtune evaluate).
+  bool metrics = false;
 };
 
 class LaneBatch {
@@ -71,8 +74,9 @@ class LaneBatch {
   // Runs every vector with a running lane until one of its lanes ends; returns the lanes whose
   // result is ready (empty when no lane runs). Does not allocate.
   const std::vector<int>& advance();
-  // The result of an ended lane (status, reason, t_stop, ticks, J, cost; no metrics or trace);
-  // the lane becomes idle. Throws std::logic_error when it has none.
+  // The result of an ended lane (status, reason, t_stop, ticks, J, cost; the metrics with
+  // LaneOptions::metrics; no trace); the lane becomes idle. Throws std::logic_error when it has
+  // none.
   RunResult take(int lane);
 
   // One run of `spec` in lane 0 with its signals recorded as ClosedLoop::run records them

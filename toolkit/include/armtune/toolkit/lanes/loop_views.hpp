@@ -98,8 +98,9 @@ struct LoopView {
 // tau_row: n each; a function pointer, so that the per-target kernels include no Eigen code) and,
 // with full_rate, into e_full and tau_full (ticks × n, else null); the state, reference, error, τ
 // and surface every `decimation` ticks (rows × n; s null without a surface), row-major.
+// A recorder without the decimated columns (t null) streams the lane's metrics only (a batch's
+// LaneOptions::metrics).
 struct LaneRecorder {
-  int lane = 0;  // within its vector
   long decimation = 1;
   void (*take)(void* sink, const double* e, const double* tau) = nullptr;
   void* sink = nullptr;
@@ -132,7 +133,9 @@ struct GroupView {
   int* loaded = nullptr;       // 1 while the lane's result is wanted
   StopRecord* stop = nullptr;  // set when a loaded lane stops
   long* group_tick = nullptr;  // one counter: ticks this vector has run (the delay line's clock)
-  LaneRecorder* recorder = nullptr;  // set while one lane of the vector is recorded (simulate)
+  // null, or `width` entries: lane l's recorder, null when lane l is not recorded (simulate's
+  // lane 0, every lane of a batch streaming metrics)
+  LaneRecorder* const* recorders = nullptr;
 };
 
 // Loads the derived coefficients of lane `lane` from its raw parameters and starts it at t = 0.
