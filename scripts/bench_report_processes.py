@@ -7,6 +7,7 @@
 # Times are wall seconds and CPU seconds (user + sys of the child, from wait4) per process.
 import json
 import os
+import random
 import statistics
 import subprocess
 import sys
@@ -36,6 +37,13 @@ def measure(raw, bin_dir, reps):
     paper = ["--config", "configs/paper.toml", "--plant", "analytic"]
     short = [armtune, "tune", *paper, "--threads", "1", "--budget", "120", "--set", "scenario.horizon=5",
              "--set", "metrics.t_ss=2"]
+    # 16 random normalised points of the paper's 15 tuned coordinates (fixed seed): evaluate's rows
+    points = os.path.join(tmp, "points16.csv")
+    rng = random.Random(4)
+    with open(points, "w") as f:
+        for _ in range(16):
+            f.write(",".join(f"{rng.random():.6f}" for _ in range(15)) + "\n")
+    evaluate = [armtune, "evaluate", *paper, "--normalised", "--points", points, "--threads", "1"]
     procs = {
         "simulate": [armtune, "simulate", *paper, "--out", os.path.join(tmp, "sim")],
         "simulate_lanes1": [armtune, "simulate", *paper, "--lanes", "1", "--out", os.path.join(tmp, "sim1")],
@@ -44,6 +52,8 @@ def measure(raw, bin_dir, reps):
         "mujoco_rk4": [mujoco, model, os.path.join(tmp, "mujoco.csv")],
         "mujoco_rk4_no_output": [mujoco, model, os.path.join(tmp, "mujoco.csv"), "--no-output"],
         "mujoco_rk4_full": [mujoco, full, os.path.join(tmp, "mujoco.csv")],
+        "evaluate16": evaluate,
+        "evaluate16_lanes1": evaluate + ["--lanes", "1"],
         "tune_short": short + ["--out", os.path.join(tmp, "tune_short")],
         "tune_short_lanes1": short + ["--lanes", "1", "--out", os.path.join(tmp, "tune_short1")],
     }
@@ -84,7 +94,9 @@ def processes_section(raw, w):
       "inertials: the rigid-body dynamics alone, the model of the per-step peer rows above), *full* the default "
       "export (joint damping and frictionloss — MuJoCo's friction is a constraint —, ranges, motors, collision "
       "boxes), which is what a MuJoCo user simulating this arm with friction gets. *tune, short*: 120 evaluations of a 5 s "
-      "horizon on one thread, the batched kernel against `--lanes 1`.")
+      "horizon on one thread, the batched kernel against `--lanes 1`. *evaluate*: 16 random normalised rows "
+      "(seed 4) of the paper scenario on one thread; random θ often diverge early, so a row costs less than a "
+      "whole run.")
     w("")
     w("| process | wall s | CPU s | ÷ MuJoCo RK4 bare, logging (wall) | (CPU) |")
     w("|---|---|---|---|---|")
@@ -94,6 +106,8 @@ def processes_section(raw, w):
               ("mujoco_rk4", "MuJoCo RK4, bare model, logging"),
               ("mujoco_rk4_no_output", "MuJoCo RK4, bare model, no output"),
               ("mujoco_rk4_full", "MuJoCo RK4, full export, logging"),
+              ("evaluate16", "armtune evaluate, 16 random rows, 1 thread"),
+              ("evaluate16_lanes1", "armtune evaluate, 16 random rows, 1 thread, --lanes 1"),
               ("tune_short", "armtune tune, short"), ("tune_short_lanes1", "armtune tune, short, --lanes 1"),
               ("tune_paper", "armtune tune, paper budget (1860 evaluations, 2 threads)")]
     for name, label in labels:
@@ -120,6 +134,9 @@ def processes_section(raw, w):
     if "tune_short" in res:
         targets.append(("tune, batched vs --lanes 1 (CPU)", med("tune_short_lanes1", "cpu") / med("tune_short", "cpu"),
                         3.0, "ge", "×"))
+    if "evaluate16" in res:
+        targets.append(("evaluate, batched vs --lanes 1 (CPU; not a target of the issue)",
+                        med("evaluate16_lanes1", "cpu") / med("evaluate16", "cpu"), 3.0, "ge", "×"))
     if "tune_paper" in res:
         targets.append(("paper-budget tune on 2 cores ≤ 180 s (aim 100 s)", med("tune_paper"), 180.0, "le", "s"))
     return targets
