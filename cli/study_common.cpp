@@ -2,13 +2,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "armtune/toolkit/run_record.hpp"
 #include "field_json.hpp"
-#include "progress_log.hpp"
+#include "tune_checkpoint.hpp"
+#include "tune_session.hpp"
 
 namespace armtune::cli {
 
@@ -84,12 +87,54 @@ bool TuneJobList::finished(std::size_t k) const {
   return true;
 }
 
+namespace {
+
+// The checkpoint a run of a job list left in its folder (killed, signalled, its MPI worker lost)
+// when it continues this job exactly: this build's, for `fingerprint`. None, an unreadable one,
+// another build's or another job's: the run starts afresh (TuneSession drops the old files).
+std::optional<TuneCheckpoint> job_checkpoint(const std::string& dir, const std::string& fingerprint) {
+  if (!std::filesystem::exists(checkpoint_state_path(dir))) return std::nullopt;
+  try {
+    TuneCheckpoint c = read_tune_checkpoint(dir);
+    if (c.fingerprint == fingerprint) return c;
+  } catch (const ConfigError&) {
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+// A job's run checkpoints as `tune` does (docs/cli.md): a swarm every tuning.checkpoint_every
+// iterations, NLopt every evaluation, into <dir>/checkpoint, so a run cut by a kill, a signal or
+// a lost node continues where it was when the job is run again, with the same bits.
 JobResult TuneJobList::run(std::size_t k) const {
   const TuneJob j = make_(k);
-  // The live log is an observation, not a result: written where the job runs, not committed.
-  ProgressLog live(j.dir + "/progress.jsonl");
-  const TuneResult r =
-      tune(*j.x, j.tuning, j.seed, /*progress=*/true, what_ + " " + j.label, {j.ensemble, live.observer()});
+  const std::string fingerprint = settings_fingerprint(
+      {{"job", j.extra.value("fingerprint", std::string())}, {"optimizer", j.tuning.optimizer}, {"seed", j.seed}});
+  TuneInvocation inv;  // stored in the checkpoint; a job list's runs are continued by re-running the list
+  inv.cwd = std::filesystem::current_path().string();
+  inv.x.config = std::filesystem::absolute(j.x->config_path).string();
+  inv.optimizer = j.tuning.optimizer;
+  inv.seed = static_cast<long>(j.seed);
+  std::optional<TuneCheckpoint> resume = job_checkpoint(j.dir, fingerprint);
+  const auto run_once = [&](const TuneCheckpoint* from) {
+    if (from)
+      std::fprintf(stderr, "%s: %s: continuing from %s (%ld evaluations done)\n", what_.c_str(), j.label.c_str(),
+                   checkpoint_dir(j.dir).c_str(), from->counters.evaluations);
+    TuneSession session(j.dir, inv, fingerprint, j.tuning, from, /*signals=*/false);
+    TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, what_ + " " + j.label, session.hooks(j.ensemble));
+    session.finish(r);  // a complete run: its checkpoint goes (the commit follows)
+    return r;
+  };
+  TuneResult r;
+  try {
+    r = run_once(resume ? &*resume : nullptr);
+  } catch (const ConfigError&) {
+    if (!resume) throw;
+    // Refused before its first evaluation: the checkpoint was made on the other kernel (lanes or
+    // scalar, docs/lanes.md), whose J differ in the last bits. Start the run afresh.
+    r = run_once(nullptr);
+  }
   JobResult out;
   out.files.push_back({"convergence.csv", convergence_csv(r.opt.log)});
   out.files.push_back({"best_params.toml", best_params_toml(*j.x, j.tuning, r, j.seed)});

@@ -59,7 +59,10 @@ bool run_finished(const std::string& dir);
 // convergence.csv, best_params.toml, then record.json (the commit marker); finished(k) also
 // checks that the record carries the job's fingerprint. `what` prefixes messages ("study").
 // While a job runs, the process running it writes its live log <dir>/progress.jsonl
-// (progress_log.hpp) there: under MPI on the worker's host, at the same path.
+// (progress_log.hpp) and its checkpoint <dir>/checkpoint (as `tune` does, docs/cli.md) there:
+// under MPI on the worker's host, at the same path. A job run again after its run was cut (a
+// kill, a signal, a lost node) continues from that checkpoint and gives the same bits; a
+// finished run removes it.
 class TuneJobList : public JobList {
  public:
   // Job k is make(k) (k < count), built when asked for and not kept: a study of 100 000 runs per

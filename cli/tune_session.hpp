@@ -31,14 +31,16 @@ class TuneSession {
   // dir: the run's --out. inv: what was asked (stored in the checkpoint). fingerprint:
   // tune_fingerprint of the run. resume: the checkpoint being continued, or null for a fresh run;
   // ConfigError (exit 2, nothing written) when its fingerprint is not `fingerprint`.
+  // signals = false (a run of a study, sweep or benchmark, study_common.hpp): no handlers, no
+  // interrupt poll — a signal ends the process and the checkpoint continues the run next time.
   TuneSession(std::string dir, TuneInvocation inv, std::string fingerprint, const TuningConfig& t,
-              const TuneCheckpoint* resume);
+              const TuneCheckpoint* resume, bool signals = true);
   ~TuneSession();
   TuneSession(const TuneSession&) = delete;
   TuneSession& operator=(const TuneSession&) = delete;
 
   // The hooks of tune() (tune_outputs.hpp): progress.jsonl, the interrupt poll, the checkpoint.
-  // Installs the signal handlers (until the session ends).
+  // Installs the signal handlers (until the session ends) unless constructed without signals.
   TuneHooks hooks(const Ensemble* ensemble);
 
   // True when the run ended on a signal (stop_reason "interrupted").
@@ -66,6 +68,7 @@ class TuneSession {
   std::size_t budget_;
   std::size_t every_;
   const TuneCheckpoint* resume_;
+  bool signals_;
   FaultHooks faults_;
   RunControl control_;
   std::unique_ptr<InterruptGuard> guard_;

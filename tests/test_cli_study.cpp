@@ -147,6 +147,41 @@ TEST(CliStudy, SeedsAndResultsIndependentOfOptimiserSetAndThreads) {
   EXPECT_EQ(test::read_json(d3 / "runs/pso/1/record.json")["seed"].get<std::uint64_t>(), study_run_seed(5, 1));
 }
 
+// A study killed inside a run (kill -9 at the iteration record with 16 evaluations, before that
+// iteration's checkpoint): the re-run continues each cut run from its checkpoint — the swarm from
+// its last state, NLopt by replaying its evaluations — and ends with the results of a study never
+// killed, byte for byte in summary.csv and bit for bit in every run's best J and θ. The finished
+// runs leave no checkpoint behind.
+TEST(CliStudy, ARunCutByAKillContinuesFromItsCheckpoint) {
+  const std::string tiny = kTinyScenario + " --set tuning.nlopt.record_every=4 --budget 24";
+  for (const char* opt : {"aspso", "nlopt:GN_CRS2_LM"}) {
+    SCOPED_TRACE(opt);
+    std::string tag = opt;  // the optimiser's folder under runs/ (':' -> '_')
+    for (char& c : tag) c = c == ':' ? '_' : c;
+    const fs::path whole = test::scratch_dir() / ("whole_" + tag), cut = test::scratch_dir() / ("cut_" + tag);
+    const std::string args = "study" + tiny + " --optimizers " + opt + " --runs 2 --threads 1 --out '";
+    ASSERT_EQ(test::run_cli(args + whole.string() + "'", "whole_" + tag).code, 0);
+    const test::CliOutput k = test::run_shell(
+        "ARMTUNE_FAULT_KILL_AFTER=16 '" + std::string(ARMTUNE_CLI) + "' " + args + cut.string() + "'", "cut_" + tag);
+    EXPECT_NE(k.code, 0) << "the fault hook must kill the study";
+    const fs::path run1 = cut / "runs" / tag / "1";
+    ASSERT_TRUE(fs::exists(run1 / "checkpoint/state.json")) << "the cut run left its checkpoint";
+    EXPECT_FALSE(fs::exists(run1 / "record.json"));
+    const test::CliOutput again = test::run_cli(args + cut.string() + "'", "again_" + tag);
+    ASSERT_EQ(again.code, 0) << again.err;
+    EXPECT_NE(again.err.find("continuing from"), std::string::npos) << again.err;
+    EXPECT_EQ(test::read_text(cut / "summary.csv"), test::read_text(whole / "summary.csv"));
+    for (const char* r : {"1", "2"}) {
+      const json a = test::read_json(whole / "runs" / tag / r / "record.json"),
+                 b = test::read_json(cut / "runs" / tag / r / "record.json");
+      EXPECT_EQ(a["best_J"], b["best_J"]) << r;
+      EXPECT_EQ(a["best_x_normalised"], b["best_x_normalised"]) << r;
+      EXPECT_EQ(a["evaluations"], b["evaluations"]) << r;
+      EXPECT_FALSE(fs::exists(cut / "runs" / tag / r / "checkpoint")) << r;
+    }
+  }
+}
+
 TEST(CliStudy, BadStudyValuesFailEveryCommand) {
   for (const char* sub : {"simulate", "tune", "study"}) {
     const test::CliOutput o =
