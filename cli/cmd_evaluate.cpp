@@ -10,12 +10,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <optional>
 #include <sstream>
 
 #include "armtune/config/format.hpp"
-#include "armtune/optimisers/batch_evaluator.hpp"
 #include "armtune/toolkit/lanes/lane_batch.hpp"
 #include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
@@ -120,19 +118,57 @@ std::vector<double> read_points(const std::string& file, const ParameterSpace& s
   return points;
 }
 
-std::string evaluations_csv(const std::vector<Evaluation>& J, const std::vector<RunResult>& runs, int n) {
+// row,J,status, the per-joint metrics of member 0, then with an ensemble J_<member> per member.
+std::string evaluations_csv(const std::vector<std::vector<RunResult>>& members, const std::vector<double>& J,
+                            const std::vector<std::string>& member_names, int n) {
   std::string s = "row,J,status";
   for (int j = 1; j <= n; ++j)
     for (const char* m : {"max_abs_e", "mae_ss", "chatter_pp", "max_abs_tau"})
       s += "," + std::string(m) + std::to_string(j);
+  for (const std::string& name : member_names) s += ",J_" + name;
   s += "\n";
+  const std::vector<RunResult>& runs = members.front();
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    s += std::to_string(i + 1) + "," + format_exact(J[i].value) + "," + run_status_to_string(runs[i].status);
+    s += std::to_string(i + 1) + "," + format_exact(J[i]) + "," + run_status_to_string(runs[i].status);
     for (const JointMetrics& m : runs[i].metrics)
       for (double v : {m.max_abs_e, m.mae_ss, m.chatter_pp, m.max_abs_tau}) s += "," + format_g(v, 10);
+    if (!member_names.empty())
+      for (const std::vector<RunResult>& member : members) s += "," + format_exact(member[i].J);
     s += "\n";
   }
   return s;
+}
+
+// Member k's run of every point on the tuner's kernel (TuningCost::use_lanes): in lanes, each
+// thread's batch takes rows w, w + T, … and a lane that ends takes the thread's next row; else
+// the scalar path. Member 0 keeps its metrics (every lane streams them, LaneOptions::metrics).
+std::vector<RunResult> member_runs(const TuningCost& cost, std::size_t member, const Experiment& m,
+                                   const ControllerSpec& prototype, long lanes, const std::vector<double>& points,
+                                   std::size_t threads) {
+  const std::size_t D = cost.dimension(), count = points.size() / D;
+  std::vector<RunResult> runs(count);
+  const bool metrics = member == 0;
+  if (cost.simd_target() != "scalar" && lanes::lanes_unsupported(m.plant, prototype).empty()) {
+    ParallelRunner(threads).run(threads, [&](std::size_t w, std::size_t) {
+      lanes::LaneOptions options;
+      options.lanes = static_cast<int>(lanes);
+      options.metrics = metrics;
+      lanes::LaneBatch batch(m.nominal, m.true_model, m.scenario, m.plant, m.metrics, m.cost, prototype, options);
+      std::vector<ControllerSpec> specs;
+      for (std::size_t i = w; i < count; i += threads) specs.push_back(cost.spec_at(points.data() + i * D));
+      std::vector<RunResult> mine = lanes::run_all(batch, specs);
+      for (std::size_t k = 0; k < mine.size(); ++k) runs[w + k * threads] = std::move(mine[k]);
+    });
+    return runs;
+  }
+  ParallelRunner(threads).run(count, [&](std::size_t i, std::size_t w) {
+    RunOptions ro;
+    ro.record = metrics;
+    ro.decimation = m.decimation;
+    runs[i] = cost.run_recorded(member, w, cost.spec_at(points.data() + i * D), ro);
+    runs[i].trace = Trace{};
+  });
+  return runs;
 }
 
 int run_evaluate(const EvaluateOptions& o) {
@@ -160,40 +196,20 @@ int run_evaluate(const EvaluateOptions& o) {
   // The tuner's cost: with [tuning.ensemble], J aggregates its members (method.md §6.6).
   TuningCost cost(l.x, l.ensemble.experiments(l.x), l.ensemble.aggregate, t.space, threads);
   cost.use_lanes(t.lanes);
-  // Each row's run of the experiment's scenario with its metrics, on the tuner's kernel: its
-  // status, metrics and J come from one run, and that J is the bits a tuning run computed for the
-  // row. In lanes, every lane of a thread's batch streams its run's metrics (LaneOptions::metrics)
-  // and a lane that ends takes the thread's next row; else the scalar path's recorded runs.
-  std::vector<RunResult> runs(count);
-  const ControllerSpec& prototype = l.x.selected();
-  if (cost.simd_target() != "scalar" && lanes::lanes_unsupported(l.x.plant, prototype).empty()) {
-    ParallelRunner(threads).run(threads, [&](std::size_t w, std::size_t) {
-      lanes::LaneOptions options;
-      options.lanes = static_cast<int>(t.lanes);
-      options.metrics = true;
-      lanes::LaneBatch batch(l.x.nominal, l.x.true_model, l.x.scenario, l.x.plant, l.x.metrics, l.x.cost, prototype,
-                             options);
-      std::vector<ControllerSpec> specs;
-      for (std::size_t i = w; i < count; i += threads) specs.push_back(cost.spec_at(points.data() + i * D));
-      std::vector<RunResult> mine = lanes::run_all(batch, specs);
-      for (std::size_t k = 0; k < mine.size(); ++k) runs[w + k * threads] = std::move(mine[k]);
-    });
-  } else {
-    ParallelRunner(threads).run(count, [&](std::size_t i, std::size_t w) {
-      RunOptions ro;
-      ro.record = true;
-      ro.decimation = l.x.decimation;
-      runs[i] = cost.run_recorded(0, w, cost.spec_at(points.data() + i * D), ro);
-      runs[i].trace = Trace{};
-    });
+  // Each row's run of every member on the tuner's kernel: member 0's status, metrics and J come
+  // from one run, and the aggregate of the members' J is the bits a tuning run computed for the
+  // row (TuningCost::evaluate_members, method.md §6.6).
+  std::vector<std::vector<RunResult>> members;
+  for (std::size_t k = 0; k < cost.members(); ++k)
+    members.push_back(member_runs(cost, k, l.ensemble.member(k, l.x), l.x.selected(), t.lanes, points, threads));
+  std::vector<double> J(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    std::vector<double> costs;
+    for (const std::vector<RunResult>& m : members) costs.push_back(m[i].J);
+    J[i] = aggregate_costs(costs, cost.aggregate());
   }
-  std::vector<Evaluation> J(count);
-  for (std::size_t i = 0; i < count; ++i) J[i].value = runs[i].J;
-  if (cost.members() > 1) {  // an ensemble's J aggregates every member (method.md §6.6)
-    const std::vector<double> bounds(count, std::numeric_limits<double>::infinity());
-    BatchEvaluator(cost, threads).evaluate(points.data(), bounds.data(), count, J.data());
-  }
-  const std::string csv = evaluations_csv(J, runs, l.x.nominal.dof());
+  const std::vector<std::string> names = l.ensemble.configured() ? l.ensemble.names : std::vector<std::string>{};
+  const std::string csv = evaluations_csv(members, J, names, l.x.nominal.dof());
   if (o.out.empty()) {
     std::fputs(csv.c_str(), stdout);
   } else {

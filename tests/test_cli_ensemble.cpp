@@ -91,6 +91,14 @@ TEST(CliEnsemble, TunedJIsTheAggregateAndSimulateMemberReproducesEachJ) {
   const std::vector<std::string> ev_lines = lines(ev.out);
   ASSERT_GE(ev_lines.size(), 2u);
   EXPECT_EQ(std::stod(split_csv(ev_lines[1])[1]), best) << ev.out;
+  // and each member's J in its own column, the tune's member J bit for bit
+  const std::vector<std::string> head = split_csv(ev_lines[0]), row = split_csv(ev_lines[1]);
+  ASSERT_EQ(head.size(), 3u + 6u * 4u + 3u);
+  ASSERT_EQ(row.size(), head.size());
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(head[27 + k], "J_" + e["members"][k]["name"].get<std::string>());
+    EXPECT_EQ(std::stod(row[27 + k]), e["members"][k]["J"].get<double>()) << k;
+  }
 
   // the same seed at 2 threads: identical live log (elapsed time aside) and result
   const CliOutput t2 = run_cli("tune --config " + kConfig + kShort + " --threads 2 --out e2", "tune2");
