@@ -113,7 +113,8 @@ TEST(CliVersion, NamesTheRevisionTheBinaryWasBuiltFrom) {
   const std::string rev = head.out.substr(0, 12);
   const test::CliOutput v = test::run_cli("--version", "version");
   ASSERT_EQ(v.code, 0) << v.err;
-  EXPECT_NE(v.out.find("(" + rev), std::string::npos) << v.out << " does not name HEAD " << rev << " (a binary built before the last commit: rebuild)";
+  EXPECT_NE(v.out.find("(" + rev), std::string::npos)
+      << v.out << " does not name HEAD " << rev << " (a binary built before the last commit: rebuild)";
 }
 
 TEST(CliDynamics, BadInputExitsWithCode2) {

@@ -84,9 +84,9 @@ TEST(CliEnsemble, TunedJIsTheAggregateAndSimulateMemberReproducesEachJ) {
     }
     pts << "\n";
   }
-  const CliOutput ev = run_cli("evaluate --normalised --points best.csv --config " + kConfig +
-                                   kShort.substr(0, kShort.find(" --set tuning")),
-                               "evaluate");
+  const CliOutput ev = run_cli(
+      "evaluate --normalised --points best.csv --config " + kConfig + kShort.substr(0, kShort.find(" --set tuning")),
+      "evaluate");
   ASSERT_EQ(ev.code, 0) << ev.err;
   const std::vector<std::string> ev_lines = lines(ev.out);
   ASSERT_GE(ev_lines.size(), 2u);

@@ -17,12 +17,12 @@ namespace armtune::lanes {
 
 namespace {
 
-// ClosedLoop's wording of a state bound.
 // A LaneRecorder's take: the tick's e and τ into the metrics stream.
 void push_metrics(void* sink, const double* e, const double* tau) {
   static_cast<MetricsAccumulator*>(sink)->push(e, tau);
 }
 
+// ClosedLoop's wording of a state bound.
 std::string joint_reason(const char* what, int i, double value, double limit) {
   std::ostringstream os;
   os.precision(4);
@@ -81,9 +81,9 @@ LaneBatch::LaneBatch(const ArmModel& nominal, const ArmModel& true_model, const 
   I.recorders.assign(static_cast<std::size_t>(count), std::vector<LaneRecorder*>(static_cast<std::size_t>(I.width)));
   if (options.metrics)
     for (int l = 0; l < W; ++l) {
-      auto m = std::unique_ptr<Impl::LaneMetrics>(new Impl::LaneMetrics{
-          MetricsAccumulator(metrics, L.period, L.n, true_model.effort_limit, L.ticks),
-          std::vector<double>(static_cast<std::size_t>(2 * L.n)), LaneRecorder{}});
+      auto m = std::unique_ptr<Impl::LaneMetrics>(
+          new Impl::LaneMetrics{MetricsAccumulator(metrics, L.period, L.n, true_model.effort_limit, L.ticks),
+                                std::vector<double>(static_cast<std::size_t>(2 * L.n)), LaneRecorder{}});
       m->rec.take = push_metrics;
       m->rec.sink = &m->acc;
       m->rec.e_row = m->row.data();
@@ -213,8 +213,9 @@ RunResult LaneBatch::take(int lane) {
   if (lane < 0 || lane >= lanes() || !impl_->has_result[static_cast<std::size_t>(lane)])
     throw std::logic_error("LaneBatch::take: lane " + std::to_string(lane) + " has no result");
   impl_->has_result[static_cast<std::size_t>(lane)] = 0;
-  RunResult r = impl_->result_of(impl_->ended[static_cast<std::size_t>(lane)]);
-  if (!impl_->lane_metrics.empty() && r.ticks > 0) r.metrics = impl_->lane_metrics[static_cast<std::size_t>(lane)]->acc.finish();
+  const std::size_t at = static_cast<std::size_t>(lane);
+  RunResult r = impl_->result_of(impl_->ended[at]);
+  if (!impl_->lane_metrics.empty() && r.ticks > 0) r.metrics = impl_->lane_metrics[at]->acc.finish();
   return r;
 }
 
