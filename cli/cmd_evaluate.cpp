@@ -139,24 +139,20 @@ std::string evaluations_csv(const std::vector<std::vector<RunResult>>& members, 
   return s;
 }
 
-// Member k's run of every point on the tuner's kernel (TuningCost::use_lanes): in lanes, each
+// Member k's run of every point on the tuner's kernel: in lanes (TuningCost::member_batch), each
 // thread's batch takes rows w, w + T, … and a lane that ends takes the thread's next row; else
 // the scalar path. Member 0 keeps its metrics (every lane streams them, LaneOptions::metrics).
 std::vector<RunResult> member_runs(const TuningCost& cost, std::size_t member, const Experiment& m,
-                                   const ControllerSpec& prototype, long lanes, const std::vector<double>& points,
-                                   std::size_t threads) {
+                                   const std::vector<double>& points, std::size_t threads) {
   const std::size_t D = cost.dimension(), count = points.size() / D;
   std::vector<RunResult> runs(count);
   const bool metrics = member == 0;
-  if (cost.simd_target() != "scalar" && lanes::lanes_unsupported(m.plant, prototype).empty()) {
+  if (cost.member_in_lanes(member)) {
     ParallelRunner(threads).run(threads, [&](std::size_t w, std::size_t) {
-      lanes::LaneOptions options;
-      options.lanes = static_cast<int>(lanes);
-      options.metrics = metrics;
-      lanes::LaneBatch batch(m.nominal, m.true_model, m.scenario, m.plant, m.metrics, m.cost, prototype, options);
+      const std::unique_ptr<lanes::LaneBatch> batch = cost.member_batch(member, metrics);
       std::vector<ControllerSpec> specs;
       for (std::size_t i = w; i < count; i += threads) specs.push_back(cost.spec_at(points.data() + i * D));
-      std::vector<RunResult> mine = lanes::run_all(batch, specs);
+      std::vector<RunResult> mine = lanes::run_all(*batch, specs);
       for (std::size_t k = 0; k < mine.size(); ++k) runs[w + k * threads] = std::move(mine[k]);
     });
     return runs;
@@ -201,7 +197,7 @@ int run_evaluate(const EvaluateOptions& o) {
   // row (TuningCost::evaluate_members, method.md §6.6).
   std::vector<std::vector<RunResult>> members;
   for (std::size_t k = 0; k < cost.members(); ++k)
-    members.push_back(member_runs(cost, k, l.ensemble.member(k, l.x), l.x.selected(), t.lanes, points, threads));
+    members.push_back(member_runs(cost, k, l.ensemble.member(k, l.x), points, threads));
   std::vector<double> J(count);
   for (std::size_t i = 0; i < count; ++i) {
     std::vector<double> costs;

@@ -15,22 +15,17 @@ TuningCost::~TuningCost() = default;
 void TuningCost::use_lanes(int lanes, const std::string& target) {
   if (lanes < 0) throw std::invalid_argument("lanes = " + std::to_string(lanes) + ": must be >= 0");
   lanes_.clear();
+  lane_count_ = lanes;
+  lane_target_ = target;
   if (lanes == 1) return;
-  lanes::LaneOptions options;
-  options.lanes = lanes;
-  options.target = target;
   std::vector<std::unique_ptr<WorkerLanes>> all;
   bool any = false;
   for (std::size_t worker = 0; worker < loops_.size(); ++worker) {
     auto w = std::make_unique<WorkerLanes>();
     std::size_t slots = 0;
-    for (const Experiment* m : members_) {
-      std::unique_ptr<lanes::LaneBatch> b;
-      if (lanes::lanes_unsupported(m->plant, base_).empty()) {
-        b = std::make_unique<lanes::LaneBatch>(m->nominal, m->true_model, m->scenario, m->plant, m->metrics, m->cost,
-                                               base_, options);
-        any = true;
-      }
+    for (std::size_t k = 0; k < members_.size(); ++k) {
+      std::unique_ptr<lanes::LaneBatch> b = member_batch(k, /*metrics=*/false);
+      any = any || b;
       const int width = b ? b->lanes() : 1;
       slots += static_cast<std::size_t>(width);
       w->owner.emplace_back(static_cast<std::size_t>(width), 0);
@@ -43,6 +38,22 @@ void TuningCost::use_lanes(int lanes, const std::string& target) {
     all.push_back(std::move(w));
   }
   if (any) lanes_ = std::move(all);
+}
+
+bool TuningCost::member_in_lanes(std::size_t member) const {
+  if (member >= members_.size()) throw std::out_of_range("TuningCost: member index out of range");
+  return lane_count_ != 1 && lanes::lanes_unsupported(members_[member]->plant, base_).empty();
+}
+
+std::unique_ptr<lanes::LaneBatch> TuningCost::member_batch(std::size_t member, bool metrics) const {
+  if (!member_in_lanes(member)) return nullptr;
+  const Experiment& m = *members_[member];
+  lanes::LaneOptions options;
+  options.lanes = lane_count_;
+  options.target = lane_target_;
+  options.metrics = metrics;
+  return std::make_unique<lanes::LaneBatch>(m.nominal, m.true_model, m.scenario, m.plant, m.metrics, m.cost, base_,
+                                            options);
 }
 
 std::string TuningCost::simd_target() const {

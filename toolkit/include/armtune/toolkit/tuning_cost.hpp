@@ -70,6 +70,13 @@ class TuningCost final : public Objective {
   std::vector<RunResult> evaluate_members(const double* x) const;
   // The controller spec at x.
   ControllerSpec spec_at(const double* x) const;
+  // A new lane batch of member k as use_lanes builds its own (the same lane count and SIMD target),
+  // with every lane streaming its metrics when `metrics` (LaneOptions::metrics); null when lanes
+  // are off or the member's plant or law runs on the scalar path. For callers that run their own
+  // batches next to the cost's (armtune evaluate).
+  std::unique_ptr<lanes::LaneBatch> member_batch(std::size_t member, bool metrics) const;
+  // Whether member k runs in lanes (member_batch is not null).
+  bool member_in_lanes(std::size_t member) const;
   // One recorded run of member k (options as ClosedLoop::run; no bound) on worker w's kernel: lane
   // 0 of its lane batch when lanes are on and the member runs in lanes (LaneBatch::run_recorded),
   // else its scalar loop. Signals, metrics, status and J all come from that one run, and J is the
@@ -107,6 +114,8 @@ class TuningCost final : public Objective {
   ControllerSpec base_;
   std::vector<std::vector<std::unique_ptr<ClosedLoop>>> loops_;  // [worker][member]
   std::vector<std::unique_ptr<WorkerLanes>> lanes_;              // [worker]; empty = scalar path
+  int lane_count_ = 1;                                           // use_lanes' arguments
+  std::string lane_target_;
   mutable std::atomic<long> ticks_simulated_{0}, ticks_full_{0}, evaluations_{0}, diverged_{0}, truncated_{0};
 };
 
