@@ -129,10 +129,9 @@ JobResult TuneJobList::run(std::size_t k) const {
   TuneResult r;
   try {
     r = run_once(resume ? &*resume : nullptr);
-  } catch (const ConfigError&) {
-    if (!resume) throw;
-    // Refused before its first evaluation: the checkpoint was made on the other kernel (lanes or
-    // scalar, docs/lanes.md), whose J differ in the last bits. Start the run afresh.
+  } catch (const KernelMismatch&) {
+    // Refused before its first evaluation: the checkpoint was made on the other kernel, whose J
+    // differ in the last bits. Start the run afresh.
     r = run_once(nullptr);
   }
   JobResult out;

@@ -78,10 +78,10 @@ void TuneSession::start(const TuningCost& cost) {
   cost_ = &cost;
   kernel_ = cost.simd_target() == "scalar" ? "scalar" : "lanes";
   if (resume_ && resume_->kernel != kernel_)
-    throw ConfigError("--resume " + dir_ + ": the run evaluated on the " + resume_->kernel +
-                      " path and this one would take the " + kernel_ +
-                      " path (docs/lanes.md), whose J differ in the last bits; keep --lanes 1 (scalar) or any other "
-                      "count (lanes) as the run had it");
+    throw KernelMismatch("--resume " + dir_ + ": the run evaluated on the " + resume_->kernel +
+                         " path and this one would take the " + kernel_ +
+                         " path (docs/lanes.md), whose J differ in the last bits; keep --lanes 1 (scalar) or any other "
+                         "count (lanes) as the run had it");
   fs::create_directories(dir_);
   if (!resume_) fs::remove_all(checkpoint_dir(dir_));  // a fresh run starts over
   fs::create_directories(checkpoint_dir(dir_));

@@ -20,11 +20,19 @@
 #include <optional>
 #include <string>
 
+#include "armtune/config/error.hpp"
 #include "progress_log.hpp"
 #include "tune_checkpoint.hpp"
 #include "tune_signals.hpp"
 
 namespace armtune::cli {
+
+// The refusal of a checkpoint made on the other kernel (lanes or scalar, docs/lanes.md), thrown
+// before the first evaluation: exit 2 for `tune --resume`; a job list starts the run afresh.
+class KernelMismatch : public ConfigError {
+ public:
+  using ConfigError::ConfigError;
+};
 
 class TuneSession {
  public:
