@@ -132,6 +132,8 @@ JobResult TuneJobList::run(std::size_t k) const {
   } catch (const KernelMismatch&) {
     // Refused before its first evaluation: the checkpoint was made on the other kernel, whose J
     // differ in the last bits. Start the run afresh.
+    std::fprintf(stderr, "%s: %s: its checkpoint was made on the other kernel (--lanes 1 or not), starting it afresh\n",
+                 what_.c_str(), j.label.c_str());
     r = run_once(nullptr);
   }
   JobResult out;
