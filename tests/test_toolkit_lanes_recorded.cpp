@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "armtune/plants/lanes/simd_target.hpp"
 #include "armtune/toolkit/laws.hpp"
 #include "lanes_support.hpp"
 #include "metrics_compare.hpp"
@@ -159,6 +160,52 @@ TEST(LanesRecorded, EveryLaneStreamsTheMetricsOfItsOwnRun) {
   // Without the option a lane's result carries no metrics.
   lanes::LaneBatch plain(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, base);
   EXPECT_TRUE(lanes::run_all(plain, {specs[0]}).front().metrics.empty());
+}
+
+// A recorded run fills every lane of its vector with its θ and packs the element-wise math of its
+// joints into one vector (DynamicsView::uniform, docs/lanes.md "One run"). On every target — sse2
+// and avx2 vectors hold fewer lanes than the arm has joints, so the joints take several vectors —
+// its J, stop and decimated signals must be the bits of the same θ run among other θ in a batch,
+// with Stribeck friction, sensor noise and a delay on; and the batch must then run other θ as before.
+TEST(LanesRecorded, ARecordedRunPacksItsJointsWithTheBitsOfABatchLane) {
+  Experiment x = load_short("paper.toml", 0.3,
+                            {"scenario.impact=[{time=0.1, amplitude=[5,5,2,0.2,0.2,0.05], duration=0.0}]",
+                             "scenario.practical.noise_q_std=1e-4", "scenario.practical.delay_ticks=2"});
+  x.true_model.friction.stribeck = true;
+  const ControllerSpec base = x.controllers.at(Law::rbf_iitsmc);
+  std::vector<ControllerSpec> specs;
+  for (int k = 0; k < 5; ++k) {
+    ControllerSpec s = base;
+    auto& p = std::get<RbfIitsmcParams>(s.params);
+    p.kp *= 0.6 + 0.2 * k;
+    p.alpha = 0.3 + 0.1 * k;
+    specs.push_back(s);
+  }
+  for (lanes::SimdTarget target : lanes::supported_simd_targets()) {
+    SCOPED_TRACE(lanes::simd_target_name(target));
+    lanes::LaneOptions options;
+    options.target = lanes::simd_target_name(target);
+    options.lanes = 8;
+    // the θ of interest (specs[2]) beside the others, in lane 2 of the first vector
+    lanes::LaneBatch mixed(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, base, options);
+    const std::vector<RunResult> in_batch = lanes::run_all(mixed, specs);
+    lanes::LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, base, options);
+    RunOptions ro;
+    ro.decimation = 3;
+    const RunResult one = batch.run_recorded(specs[2], ro);
+    EXPECT_EQ(one.J, in_batch[2].J);
+    EXPECT_EQ(one.ticks, in_batch[2].ticks);
+    EXPECT_EQ(one.status, in_batch[2].status);
+    ASSERT_GT(one.trace.rows, 0);
+    // the decimated signals against the scalar recording, as above
+    const RunResult scalar = scalar_recorded(x, specs[2], 3);
+    EXPECT_LE(worst(one.trace.e.topRows(one.trace.rows), scalar.trace.e.topRows(one.trace.rows)), 1e-8);
+    // the same run again (the idle lanes were given back their prototype in between), and the batch's
+    // next runs give the bits of a fresh batch
+    EXPECT_EQ(batch.run_recorded(specs[2], ro).J, one.J);
+    const std::vector<RunResult> after = lanes::run_all(batch, specs);
+    for (std::size_t k = 0; k < specs.size(); ++k) EXPECT_EQ(after[k].J, in_batch[k].J) << "spec " << k;
+  }
 }
 
 }  // namespace

@@ -21,11 +21,24 @@ void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const dou
   V3<B> o{B(0.0), B(0.0), B(0.0)};
   // The joint angles' sines first: the vector math is called out of line, and a call in the
   // recursion would spill every frame vector (all vector registers are caller-saved).
-  for (int k = 0; k < n; ++k) {
-    B st, ct;
-    sincos_lanes(load<B>(q, k) + B(arm.theta_offset[k]), st, ct);
-    store(w.trig, 2 * k, st);
-    store(w.trig, 2 * k + 1, ct);
+  if (w.uniform) {
+    constexpr int V = static_cast<int>(B::size);
+    for (int k0 = 0; k0 < n; k0 += V) {
+      const int m = n - k0 < V ? n - k0 : V;
+      alignas(64) double offset[V];
+      for (int j = 0; j < V; ++j) offset[j] = arm.theta_offset[k0 + (j < m ? j : 0)];
+      B st, ct;
+      sincos_lanes(pack_lane0<B>(q, k0, m) + B::load_aligned(offset), st, ct);
+      unpack_broadcast(st, w.trig, 2 * k0, m, 2);
+      unpack_broadcast(ct, w.trig, 2 * k0 + 1, m, 2);
+    }
+  } else {
+    for (int k = 0; k < n; ++k) {
+      B st, ct;
+      sincos_lanes(load<B>(q, k) + B(arm.theta_offset[k]), st, ct);
+      store(w.trig, 2 * k, st);
+      store(w.trig, 2 * k + 1, ct);
+    }
   }
   for (int k = 0; k < n; ++k) {
     const double* R = arm.rotation + 9 * k;

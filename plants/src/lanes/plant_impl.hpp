@@ -7,11 +7,14 @@
 
 namespace armtune::lanes {
 
+namespace detail {
+
 // loads.cpp's external_torque, per lane: out_i = 0 + F_i(dq_i) + A_i sin(ω_i t + φ_i) + Σ active
-// impacts, in that order.
+// impacts, in that order. With `pre`, the friction's tanh(dq_i/ε) and exp(−(dq_i/vs)²) come from
+// pre[0] and pre[1] (n slots each, computed by friction_transcendentals), else they are computed here.
 template <class Tag>
-void lane_external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out,
-                          double* scratch) {
+void external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out, double* scratch,
+                     const double* const* pre) {
   using B = Vec<Tag>;
   const B t = load<B>(t_lanes, 0);
   if (p.disturbance)
@@ -20,11 +23,17 @@ void lane_external_torque(const LanePlantView& p, const double* t_lanes, const d
     B o(0.0);
     if (p.friction) {
       const B v = load<B>(dq, i);
-      const B smooth_sign = xsimd::tanh(v / B(p.smoothing));
+      const B smooth_sign = pre ? load<B>(pre[0], i) : xsimd::tanh(v / B(p.smoothing));
       B fi = B(p.coulomb[i]) * smooth_sign + B(p.viscous[i]) * v;
       if (p.stribeck) {
-        const B u = v / B(p.stribeck_velocity);
-        fi = fi + B(p.static_[i] - p.coulomb[i]) * xsimd::exp(-u * u) * smooth_sign;
+        B bump;
+        if (pre) {
+          bump = load<B>(pre[1], i);
+        } else {
+          const B u = v / B(p.stribeck_velocity);
+          bump = xsimd::exp(-u * u);
+        }
+        fi = fi + B(p.static_[i] - p.coulomb[i]) * bump * smooth_sign;
       }
       o = o + fi;
     }
@@ -39,6 +48,32 @@ void lane_external_torque(const LanePlantView& p, const double* t_lanes, const d
   }
 }
 
+// Uniform vectors: the friction's transcendentals of external_torque for all joints, packed
+// (pack_lane0), the same operations per joint -> w.smooth_sign, w.stribeck.
+template <class Tag>
+void friction_transcendentals(const LanePlantView& p, const LanePlantWorkView& w, const double* dq) {
+  using B = Vec<Tag>;
+  constexpr int V = static_cast<int>(B::size);
+  const int n = p.arm.n;
+  for (int k0 = 0; k0 < n; k0 += V) {
+    const int m = n - k0 < V ? n - k0 : V;
+    const B v = pack_lane0<B>(dq, k0, m);
+    unpack_broadcast(xsimd::tanh(v / B(p.smoothing)), w.smooth_sign, k0, m);
+    if (p.stribeck) {
+      const B u = v / B(p.stribeck_velocity);
+      unpack_broadcast(xsimd::exp(-u * u), w.stribeck, k0, m);
+    }
+  }
+}
+
+}  // namespace detail
+
+template <class Tag>
+void lane_external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out,
+                          double* scratch) {
+  detail::external_torque<Tag>(p, t_lanes, dq, out, scratch, nullptr);
+}
+
 namespace detail {
 
 // ddq at (t, q, dq) under the held tau -> kv (AnalyticPlant::acceleration).
@@ -47,7 +82,10 @@ void plant_acceleration(const LanePlantView& p, const LanePlantWorkView& w, cons
                         const double* dq, const double* tau, double* kv) {
   using B = Vec<Tag>;
   store(w.time, 0, t);
-  lane_external_torque<Tag>(p, w.time, dq, w.tau_net, w.waves);
+  const double* const pre[2] = {w.smooth_sign, w.stribeck};
+  const bool packed = w.dyn.uniform && p.friction;
+  if (packed) friction_transcendentals<Tag>(p, w, dq);
+  external_torque<Tag>(p, w.time, dq, w.tau_net, w.waves, packed ? pre : nullptr);
   for (int i = 0; i < p.arm.n; ++i) store(w.tau_net, i, load<B>(tau, i) - load<B>(w.tau_net, i));
   lane_forward_dynamics<Tag>(p.arm, w.dyn, q, dq, w.tau_net);
   for (int i = 0; i < p.arm.n; ++i) store(kv, i, load<B>(w.dyn.ddq, i));

@@ -36,6 +36,7 @@ struct LaneBatch::Impl {
   template <class... Args>
   explicit Impl(Args&&... args) : data(std::forward<Args>(args)...) {}
   LoopData data;
+  ControllerSpec prototype;      // what idle lanes run
   MetricsSettings metrics;       // for run_recorded's metrics
   Eigen::VectorXd effort_limit;  // of the true model
   const LoopKernels* kernels = nullptr;
@@ -66,6 +67,7 @@ LaneBatch::LaneBatch(const ArmModel& nominal, const ArmModel& true_model, const 
   impl_ =
       std::make_unique<Impl>(nominal, true_model, scenario, plant, metrics, cost, prototype, options.bound_check_ticks);
   Impl& I = *impl_;
+  I.prototype = prototype;
   I.metrics = metrics;
   I.effort_limit = true_model.effort_limit;
   I.kernels = &for_target(target_, kLoopSse2, kLoopAvx2, kLoopAvx512);
@@ -245,6 +247,19 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
   rec.s = tr.s.rows() > 0 ? tr.s.data() : nullptr;
   load(0, spec);
   Group& g = I.group_of(0);
+  // The other lanes of the vector run the same θ from the same state, so every lane of it carries
+  // lane 0's run and the kernels pack the joints of lane 0 instead (DynamicsView::uniform): the
+  // same bits, with a fraction of the element-wise vector math (docs/lanes.md "One run").
+  const auto set_idle = [&](const ControllerSpec& s) {
+    for (int l = 1; l < I.width; ++l) {
+      write_lane_parameters(s, L.law, L.period, g.view.params, I.width, l);
+      g.view.bound[l] = std::numeric_limits<double>::infinity();
+      I.kernels->setup(L, g.view, l);
+    }
+  };
+  set_idle(spec);
+  const auto set_uniform = [&](bool on) { g.view.dyn.uniform = g.view.plant.dyn.uniform = on; };
+  set_uniform(true);
   LaneRecorder* const streaming = I.recorders[0][0];  // lane 0's metrics stream, if any
   I.recorders[0][0] = &rec;
   g.view.recorders = I.recorders[0].data();
@@ -256,6 +271,8 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
     lane_ticks_ += (g.group_tick - before) * I.width;
     busy_lane_ticks_ += g.group_tick - before;
   }
+  set_uniform(false);
+  set_idle(I.prototype);
   I.recorders[0][0] = streaming;
   g.view.recorders = I.lane_metrics.empty() ? nullptr : I.recorders[0].data();
   I.capture(0);

@@ -39,11 +39,11 @@ inline B psi(const B& x, const B& alpha) {
   return xsimd::select(x == B(0.0), B(0.0), xsimd::select(x > B(0.0), m, -m));
 }
 // φ_δ(x) = |x|^α sat(x/δ) and its slope, from one |x|^α (boundary_layer.hpp, method.md §2.1).
+// p: |x|^α, computed by the caller (one vector call for all joints of a uniform group).
 template <class B>
-inline void phi_delta(const B& x, const B& alpha, const B& delta, B& value, B& slope) {
+inline void phi_delta(const B& x, const B& p, const B& alpha, const B& delta, B& value, B& slope) {
   const B ax = xsimd::abs(x);
   const auto zero = ax == B(0.0);
-  const B p = xsimd::pow(ax, alpha);
   value = xsimd::select(zero, B(0.0), p * sat(x / delta));
   slope = xsimd::select(zero, B(0.0), xsimd::select(ax <= delta, ((B(1.0) + alpha) * p) / delta, (alpha * p) / ax));
 }
@@ -153,11 +153,48 @@ inline Vec<Tag> section_state(const LawLayout& w, const GroupView& g, int i, int
   return next;
 }
 
+// A uniform group's cascade: the joints packed into vectors (pack_lane0), section by section with
+// the same operations as section_state and fractional_step; the states x and inputs prev are kept
+// in lane 0 only, which is all this path reads (lane_restart refills every lane).
+template <class Tag>
+void fractional_step_packed(const LoopView& L, const GroupView& g, const typename Vec<Tag>::batch_bool_type& advance) {
+  using B = Vec<Tag>;
+  constexpr int V = static_cast<int>(B::size);
+  const LawLayout& w = L.law;
+  const int n = w.n;
+  alignas(64) double flags[V];
+  xsimd::select(advance, B(1.0), B(0.0)).store_aligned(flags);
+  const bool step = flags[0] != 0.0;
+  const auto lane0 = [&](int slot) { return B(g.params[static_cast<long>(slot) * V]); };
+  for (int j0 = 0; j0 < n; j0 += V) {
+    const int m = n - j0 < V ? n - j0 : V;
+    B sig = pack_lane0<B>(g.u, j0, m), rate = pack_lane0<B>(g.du, j0, m);
+    for (int i = 0; i < w.sections; ++i) {
+      const int slot = i * n + j0;
+      B x = pack_lane0<B>(g.x, slot, m);
+      if (step)
+        x = lane0(w.sec_decay + i) * x + lane0(w.sec_prev + i) * pack_lane0<B>(g.prev, slot, m) +
+            lane0(w.sec_now + i) * sig;
+      unpack_lane0(x, g.x, slot, m);
+      unpack_lane0(sig, g.prev, slot, m);
+      const B c = lane0(w.sec_c + i), d = lane0(w.sec_d + i);
+      rate = c * (sig - lane0(w.sec_pole + i) * x) + d * rate;
+      sig = c * x + d * sig;
+    }
+    unpack_broadcast(sig, g.sig, j0, m);
+    unpack_broadcast(rate, g.rate, j0, m);
+  }
+}
+
 template <class Tag>
 void fractional_step(const LoopView& L, const GroupView& g, const typename Vec<Tag>::batch_bool_type& advance) {
   using B = Vec<Tag>;
   const LawLayout& w = L.law;
   const int n = w.n;
+  if (g.dyn.uniform) {
+    fractional_step_packed<Tag>(L, g, advance);
+    return;
+  }
   // Joint by joint, so that the signal and its rate stay in registers along the cascade (the
   // joints are independent; each section's update is the scalar one).
   for (int j = 0; j < n; ++j) {
@@ -212,8 +249,14 @@ void rbf_step(const LoopView& L, const GroupView& g) {
       const B diff = param<B>(g, w.centres, i * n + k) - load<B>(g.s, k);
       d2 = d2 + diff * diff;
     }
-    store(g.hidden, i, xsimd::exp(-d2 * param<B>(g, w.inv_two_b2, i)));
+    const B arg = -d2 * param<B>(g, w.inv_two_b2, i);
+    store(g.hidden, i, g.dyn.uniform ? arg : xsimd::exp(arg));
   }
+  if (g.dyn.uniform)
+    for (int i0 = 0; i0 < m; i0 += static_cast<int>(B::size)) {
+      const int c = m - i0 < static_cast<int>(B::size) ? m - i0 : static_cast<int>(B::size);
+      unpack_broadcast(xsimd::exp(pack_lane0<B>(g.hidden, i0, c)), g.hidden, i0, c);
+    }
   for (int j = 0; j < n; ++j) {
     B y(0.0);
     for (int i = 0; i < m; ++i) y = y + load<B>(g.weights, j * m + i) * load<B>(g.hidden, i);
@@ -258,10 +301,21 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
     lane_inverse_dynamics_two_rate<Tag>(L.nominal, g.dyn, qm, dqm, g.v_ref, g.a);
   } else {
     const B alpha = param<B>(g, w.alpha), delta = param<B>(g, w.delta);
+    // |e_i|^α into g.u first: for a uniform group one vector call for all joints
+    if (g.dyn.uniform) {
+      constexpr int V = static_cast<int>(B::size);
+      for (int i0 = 0; i0 < n; i0 += V) {
+        const int c = n - i0 < V ? n - i0 : V;
+        const B e = pack_lane0<B>(qm, i0, c) - pack_lane0<B>(g.q_d, i0, c);
+        unpack_broadcast(xsimd::pow(xsimd::abs(e), alpha), g.u, i0, c);
+      }
+    } else {
+      for (int i = 0; i < n; ++i) store(g.u, i, xsimd::pow(xsimd::abs(load<B>(qm, i) - load<B>(g.q_d, i)), alpha));
+    }
     for (int i = 0; i < n; ++i) {
       const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
       B value, slope;
-      phi_delta(e, alpha, delta, value, slope);
+      phi_delta(e, load<B>(g.u, i), alpha, delta, value, slope);
       store(g.u, i, value);
       store(g.du, i, slope * ed);
     }

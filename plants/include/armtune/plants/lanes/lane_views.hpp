@@ -38,6 +38,9 @@ struct DynamicsView {
   double* ldlt = nullptr;   // n²: L below the diagonal, D on it
   double* inv_d = nullptr;  // n: 1 / D_kk
   double* ddq = nullptr;    // n: forward dynamics, rad/s²
+  // Every lane of these vectors carries the same run (a single recorded run, docs/lanes.md):
+  // the element-wise vector math then runs once over the joints packed into one vector.
+  bool uniform = false;
 };
 
 // A LaneArm (lane_arm.hpp) as plain pointers.
@@ -89,6 +92,8 @@ struct LanePlantWorkView {
   double* kv[4] = {nullptr, nullptr, nullptr, nullptr};  // n each
   double* time = nullptr;                                // 1 slot: stage time per lane
   double* waves = nullptr;                               // n slots: the disturbance's sines
+  // uniform vectors (DynamicsView::uniform): tanh(dq/ε) and exp(−(dq/vs)²) per joint, n slots each
+  double *smooth_sign = nullptr, *stribeck = nullptr;
 };
 
 // Inputs and outputs are lane arrays of n slots (q rad, dq and v rad/s, ddq and a rad/s², tau

@@ -69,6 +69,33 @@ inline void store(double* p, int i, const B& v) {
   v.store_aligned(p + static_cast<long>(i) * static_cast<long>(B::size));
 }
 
+// Uniform vectors (DynamicsView::uniform, docs/lanes.md "One run"): every lane carries the same
+// run, so the lanes of a slot are equal, and an element-wise function of `count` (<= B::size)
+// slots can run once on their lane 0 packed into one vector — the same operations on the same
+// values, so the same bits as per slot. pack_lane0 gathers lane 0 of slots first, first + stride,
+// … and pads with the first; unpack_broadcast writes element j back to every lane of its slot,
+// unpack_lane0 to lane 0 alone (for state only the packed path reads).
+template <class B>
+inline B pack_lane0(const double* p, int first, int count, int stride = 1) {
+  constexpr int V = static_cast<int>(B::size);
+  alignas(64) double a[V];
+  for (int j = 0; j < V; ++j) a[j] = p[static_cast<long>(first + (j < count ? j : 0) * stride) * V];
+  return B::load_aligned(a);
+}
+template <class B>
+inline void unpack_broadcast(const B& v, double* p, int first, int count, int stride = 1) {
+  alignas(64) double r[B::size];
+  v.store_aligned(r);
+  for (int j = 0; j < count; ++j) store(p, first + j * stride, B(r[j]));
+}
+template <class B>
+inline void unpack_lane0(const B& v, double* p, int first, int count) {
+  constexpr int V = static_cast<int>(B::size);
+  alignas(64) double r[V];
+  v.store_aligned(r);
+  for (int j = 0; j < count; ++j) p[static_cast<long>(first + j) * V] = r[j];
+}
+
 // std::max / std::min semantics per lane ((a < b) ? b : a): a NaN first argument stays.
 template <class B>
 inline B max_of(const B& a, const B& b) {
