@@ -7,12 +7,13 @@
 #include "armtune/toolkit/experiment.hpp"
 #include "armtune/toolkit/lanes/lane_batch.hpp"
 #include "armtune/toolkit/run_record.hpp"
+#include "armtune/toolkit/timeseries_stream.hpp"
 #include "commands.hpp"
-#include "output_folder.hpp"
-#include "study_common.hpp"
 #include "load.hpp"
+#include "output_folder.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
+#include "study_common.hpp"
 
 namespace armtune::cli {
 
@@ -47,11 +48,13 @@ struct SimulatePath {
   int lanes = 1;
 };
 
-RunResult run_once(const Experiment& x, long lanes, const std::function<void(double)>& progress, SimulatePath& path) {
+RunResult run_once(const Experiment& x, long lanes, const std::function<void(double)>& progress, SimulatePath& path,
+                   TimeseriesStream& csv) {
   RunOptions ro;
   ro.record = true;
   ro.decimation = x.decimation;
   ro.progress = progress;
+  ro.rows = csv.sink();  // timeseries.csv is formatted on a second thread while the run goes on
   if (lanes != 1 && lanes::lanes_unsupported(x.plant, x.selected()).empty()) {
     lanes::LaneOptions options;
     options.lanes = static_cast<int>(lanes);
@@ -73,14 +76,15 @@ int run_simulate(const SimulateOptions& o) {
                                    {"controller", law_to_string(x.controller)},
                                    {"member", o.member},
                                    {"parameters", params_json(x.selected(), x.nominal.dof())}};
-  OutputFolder folder = OutputFolder::open(o.out, {"simulate", settings_fingerprint(settings)},
-                                           FolderAccess::exclusive, o.force);
+  OutputFolder folder =
+      OutputFolder::open(o.out, {"simulate", settings_fingerprint(settings)}, FolderAccess::exclusive, o.force);
   const std::string law = law_to_string(x.controller), plant = plant_kind_to_string(x.plant.kind);
   Progress progress("simulate " + law + " on the " + plant + " plant, " +
                     std::to_string(x.scenario.horizon).substr(0, 5) + " s");
   SimulatePath path;
+  TimeseriesStream csv;
   const RunResult r = run_once(
-      x, lanes, [&](double f) { progress.update(f); }, path);
+      x, lanes, [&](double f) { progress.update(f); }, path, csv);
   const double wall = progress.elapsed();
   progress.done(run_status_to_string(r.status));
 
@@ -96,7 +100,7 @@ int run_simulate(const SimulateOptions& o) {
   rec["wall_seconds"] = wall;
   rec["us_per_tick"] = r.ticks > 0 ? 1e6 * wall / static_cast<double>(r.ticks) : 0.0;
   Unit& files = folder.unit();
-  files.stage("timeseries.csv", timeseries_csv(r.trace));
+  files.stage("timeseries.csv", csv.take(r.trace));
   files.stage("record.json", rec.dump(2) + "\n");
   files.commit();
 

@@ -120,7 +120,10 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   const long progress_every = std::max<long>(1, ticks_ / 100);
   long k = 0;
   for (; k < ticks_; ++k) {
-    if (options.progress && k % progress_every == 0) options.progress(static_cast<double>(k) / ticks_);
+    if (k % progress_every == 0) {
+      if (options.progress) options.progress(static_cast<double>(k) / ticks_);
+      if (options.record && options.rows) options.rows(r.trace, r.trace.rows, false);
+    }
     const double t = static_cast<double>(k) * Tc;
     scenario_.reference.evaluate(t, q_d_, dq_d_, ddq_d_);
     const Eigen::VectorXd& q = plant_->q();
@@ -214,6 +217,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   if (r.diverged()) r.J = cost_.penalty * (2.0 - r.t_stop / T);
   if (r.truncated()) r.J = r.cost.J;
   if (options.record) {
+    if (options.rows) options.rows(r.trace, r.trace.rows, true);
     r.trace.trim(r.ticks, r.trace.rows);
     if (r.ticks > 0) r.metrics = metrics_stream_->finish();
   }

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 #include "armtune/config/document.hpp"
 #include "armtune/plants/library_versions.hpp"
@@ -109,11 +111,9 @@ nlohmann::json record_head(const std::string& command, const Experiment& x) {
   return j;
 }
 
-std::string timeseries_csv(const Trace& tr) {
+std::string timeseries_csv_header(const Trace& tr) {
   const Eigen::Index n = tr.q.cols();
-  std::string out;
-  out.reserve(static_cast<std::size_t>(tr.rows) * static_cast<std::size_t>(n) * 6 * 14 + 256);
-  out += "t";
+  std::string out = "t";
   auto head = [&](const char* name) {
     for (Eigen::Index i = 0; i < n; ++i) out += std::string(",") + name + std::to_string(i + 1);
   };
@@ -122,30 +122,44 @@ std::string timeseries_csv(const Trace& tr) {
   head("qref");
   head("e");
   head("tau");
-  const bool has_s = tr.s.rows() > 0;
-  if (has_s) head("s");
+  if (tr.s.rows() > 0) head("s");
   out += "\n";
-  // std::to_chars with a precision prints exactly what printf's %.9g / %.6f print (the standard
-  // defines it so), without parsing a format or taking the locale: a fifth of the cost.
-  char buf[40];
-  auto put = [&](double v, std::chars_format format, int precision) {
-    const std::to_chars_result r = std::to_chars(buf, buf + sizeof(buf), v, format, precision);
-    out.append(buf, r.ptr);
+  return out;
+}
+
+void append_timeseries_rows(const Trace& tr, Eigen::Index from, Eigen::Index to, std::string& out) {
+  const Eigen::Index n = tr.q.cols();
+  const bool has_s = tr.s.rows() > 0;
+  // A row's numbers go into one buffer, appended once: std::to_chars with a precision prints
+  // exactly what printf's %.9g / %.6f print (the standard defines it so), without parsing a
+  // format or taking the locale. 32 characters hold any %.9g and a %.6f below 1e24 s.
+  std::vector<char> buf(static_cast<std::size_t>(32 * (1 + 6 * n) + 1));
+  char* const end = buf.data() + buf.size();
+  const auto number = [&](char* at, double v, std::chars_format format, int precision) {
+    const std::to_chars_result c = std::to_chars(at, end, v, format, precision);
+    if (c.ec != std::errc()) throw std::runtime_error("timeseries.csv: a value does not fit its column");
+    return c.ptr;
   };
-  for (Eigen::Index r = 0; r < tr.rows; ++r) {
-    put(tr.t[static_cast<std::size_t>(r)], std::chars_format::fixed, 6);
-    for (const SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau})
+  for (Eigen::Index r = from; r < to; ++r) {
+    char* p = buf.data();
+    p = number(p, tr.t[static_cast<std::size_t>(r)], std::chars_format::fixed, 6);
+    const auto put = [&](const SampleMatrix& m) {
       for (Eigen::Index i = 0; i < n; ++i) {
-        out += ',';
-        put((*m)(r, i), std::chars_format::general, 9);
+        *p++ = ',';
+        p = number(p, m(r, i), std::chars_format::general, 9);
       }
-    if (has_s)
-      for (Eigen::Index i = 0; i < n; ++i) {
-        out += ',';
-        put(tr.s(r, i), std::chars_format::general, 9);
-      }
-    out += '\n';
+    };
+    for (const SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau}) put(*m);
+    if (has_s) put(tr.s);
+    *p++ = '\n';
+    out.append(buf.data(), p);
   }
+}
+
+std::string timeseries_csv(const Trace& tr) {
+  std::string out = timeseries_csv_header(tr);
+  out.reserve(static_cast<std::size_t>(tr.rows) * static_cast<std::size_t>(tr.q.cols()) * 6 * 14 + 256);
+  append_timeseries_rows(tr, 0, tr.rows, out);
   return out;
 }
 

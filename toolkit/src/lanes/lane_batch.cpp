@@ -270,6 +270,7 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
     I.kernels->run(L, g.view, chunk);
     lane_ticks_ += (g.group_tick - before) * I.width;
     busy_lane_ticks_ += g.group_tick - before;
+    if (options.rows) options.rows(tr, rec.rows, false);
   }
   set_uniform(false);
   set_idle(I.prototype);
@@ -278,6 +279,7 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
   I.capture(0);
   I.has_result[0] = 0;  // take(0) without lane 0's metrics stream, which this run bypassed
   RunResult r = I.result_of(I.ended[0]);
+  if (options.rows) options.rows(tr, rec.rows, true);
   tr.trim(r.ticks, rec.rows);
   r.trace = std::move(tr);
   if (r.ticks > 0) r.metrics = metrics.finish();

@@ -31,6 +31,8 @@ struct CostSettings {
   double penalty = 0.0;
 };
 
+struct Trace;
+
 struct RunOptions {
   bool record = false;  // keep the signals (metrics, timeseries); off for tuning
   int decimation = 1;   // keep every k-th tick in the decimated trace
@@ -43,6 +45,10 @@ struct RunOptions {
   int bound_check_ticks = 64;  // how often the lower bound is compared (ticks)
   // Called about every 1 % of the horizon with the fraction done (progress output).
   std::function<void(double)> progress;
+  // With record: called at the same points with the trace and how many of its decimated rows are
+  // final, and once more with last = true before the run returns; the trace's arrays stay where
+  // they are until that call returns (TimeseriesStream formats rows while the run goes on).
+  std::function<void(const Trace& trace, Eigen::Index rows, bool last)> rows;
 };
 
 // Signals of a recorded run: the decimated columns feed timeseries.csv; full-rate e and τ only

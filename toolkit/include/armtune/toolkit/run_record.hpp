@@ -26,8 +26,11 @@ nlohmann::json result_json(const RunResult& r);
 // seed, versions, start time (UTC ISO 8601).
 nlohmann::json record_head(const std::string& command, const Experiment& x);
 
-// timeseries.csv: t, q1..qN, dq1..dqN, qref1..qrefN, e1..eN, tau1..tauN[, s1..sN].
+// timeseries.csv: t, q1..qN, dq1..dqN, qref1..qrefN, e1..eN, tau1..tauN[, s1..sN] (%.6f for t,
+// %.9g for the rest): the header line, then rows [from, to) appended to `out`.
 std::string timeseries_csv(const Trace& trace);
+std::string timeseries_csv_header(const Trace& trace);
+void append_timeseries_rows(const Trace& trace, Eigen::Index from, Eigen::Index to, std::string& out);
 
 // Vector / matrix to JSON arrays.
 nlohmann::json to_json_vector(const Eigen::VectorXd& v);

@@ -1,0 +1,57 @@
+// TimeseriesStream (what `armtune simulate` writes timeseries.csv with): the text it formats on its
+// own thread while a recorded run goes on must be byte for byte timeseries_csv of the run's final
+// trace — on the scalar path and in the lane kernel, for a whole run and for one that diverges
+// (its trace trimmed to the rows it reached), and without a sink call at all.
+#include <gtest/gtest.h>
+
+#include "armtune/toolkit/laws.hpp"
+#include "armtune/toolkit/run_record.hpp"
+#include "armtune/toolkit/timeseries_stream.hpp"
+#include "lanes_support.hpp"
+
+namespace armtune {
+namespace {
+
+using test::load_short;
+
+RunResult recorded(const Experiment& x, const ControllerSpec& spec, bool lanes, TimeseriesStream* stream) {
+  RunOptions ro;
+  ro.record = true;
+  ro.decimation = 3;
+  if (stream) ro.rows = stream->sink();
+  if (lanes) {
+    lanes::LaneBatch batch(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost, spec);
+    return batch.run_recorded(spec, ro);
+  }
+  ClosedLoop loop(x.nominal, x.true_model, x.scenario, x.plant, x.metrics, x.cost);
+  return loop.run(spec, ro);
+}
+
+TEST(TimeseriesStream, StreamsTheBytesOfTheFinalTrace) {
+  const Experiment x = load_short("paper.toml", 0.4);
+  ControllerSpec diverging = x.controllers.at(Law::computed_torque);
+  std::get<ComputedTorqueParams>(diverging.params).kp *= 1e6;
+  const ControllerSpec* const specs[] = {&x.controllers.at(Law::rbf_iitsmc), &diverging};
+  for (bool lanes : {false, true}) {
+    for (const ControllerSpec* spec : specs) {
+      SCOPED_TRACE(std::string(lanes ? "lanes " : "scalar ") + law_to_string(spec->law()));
+      TimeseriesStream stream;
+      const RunResult r = recorded(x, *spec, lanes, &stream);
+      ASSERT_GT(r.trace.rows, 0);
+      if (spec == &diverging) {
+        EXPECT_TRUE(r.diverged()) << "the case must stop early";
+      }
+      EXPECT_EQ(stream.take(r.trace), timeseries_csv(r.trace));
+    }
+  }
+}
+
+TEST(TimeseriesStream, WithoutRowsItFormatsTheTraceItIsGiven) {
+  const Experiment x = load_short("paper.toml", 0.2);
+  const RunResult r = recorded(x, x.controllers.at(Law::itsmc), false, nullptr);
+  TimeseriesStream stream;
+  EXPECT_EQ(stream.take(r.trace), timeseries_csv(r.trace));
+}
+
+}  // namespace
+}  // namespace armtune
