@@ -61,8 +61,15 @@ void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const dou
     const double I[3][3] = {{in[0], in[1], in[2]}, {in[1], in[3], in[4]}, {in[2], in[4], in[5]}};
     const B Rm[3][3] = {{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}};
     B T[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) T[i][j] = Rm[i][0] * B(I[0][j]) + Rm[i][1] * B(I[1][j]) + Rm[i][2] * B(I[2][j]);
+    if (in[1] == 0.0 && in[2] == 0.0 && in[4] == 0.0) {
+      // principal axes along the link frame (most arm files): T = R diag(I), the terms the full
+      // product adds are exact zeros
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) T[i][j] = Rm[i][j] * B(I[j][j]);
+    } else {
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) T[i][j] = Rm[i][0] * B(I[0][j]) + Rm[i][1] * B(I[1][j]) + Rm[i][2] * B(I[2][j]);
+    }
     int slot = 6 * k;
     for (int i = 0; i < 3; ++i)
       for (int j = i; j < 3; ++j)
