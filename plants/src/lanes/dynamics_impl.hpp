@@ -7,6 +7,24 @@
 namespace armtune::lanes {
 namespace detail {
 
+// c0 X + c1 Y + c2 Z, left to right, without the terms whose (lane-invariant) coefficient is an
+// exact 0 and without the multiply by an exact 1: a DH or axis-aligned URDF placement is mostly
+// 0s and 1s, and the skipped terms would add exact zeros.
+template <class B>
+inline V3<B> combine(double c0, double c1, double c2, const V3<B>& X, const V3<B>& Y, const V3<B>& Z) {
+  const double c[3] = {c0, c1, c2};
+  const V3<B>* v[3] = {&X, &Y, &Z};
+  V3<B> sum{B(0.0), B(0.0), B(0.0)};
+  bool first = true;
+  for (int k = 0; k < 3; ++k) {
+    if (c[k] == 0.0) continue;
+    const V3<B> term = c[k] == 1.0 ? *v[k] : B(c[k]) * *v[k];
+    sum = first ? term : sum + term;
+    first = false;
+  }
+  return sum;
+}
+
 // Forward kinematics from joint placements. With X, Y, Z the axes of link k−1's frame and o its
 // origin (the base frame for k = 0), joint k's frame has axes J_c = Σ_r R_k[r][c] (X, Y, Z)_r and
 // origin o + Σ_r p_k[r] (X, Y, Z)_r; link k's frame is that frame turned by θ = q_k + offset_k
@@ -43,10 +61,10 @@ void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const dou
   for (int k = 0; k < n; ++k) {
     const double* R = arm.rotation + 9 * k;
     const double* p = arm.translation + 3 * k;
-    const V3<B> jx = B(R[0]) * X + B(R[3]) * Y + B(R[6]) * Z;
-    const V3<B> jy = B(R[1]) * X + B(R[4]) * Y + B(R[7]) * Z;
-    const V3<B> jz = B(R[2]) * X + B(R[5]) * Y + B(R[8]) * Z;
-    const V3<B> oj = o + (B(p[0]) * X + B(p[1]) * Y + B(p[2]) * Z);
+    const V3<B> jx = combine(R[0], R[3], R[6], X, Y, Z);
+    const V3<B> jy = combine(R[1], R[4], R[7], X, Y, Z);
+    const V3<B> jz = combine(R[2], R[5], R[8], X, Y, Z);
+    const V3<B> oj = p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0 ? o : o + combine(p[0], p[1], p[2], X, Y, Z);
     const B st = load<B>(w.trig, 2 * k), ct = load<B>(w.trig, 2 * k + 1);
     const V3<B> x = ct * jx + st * jy;
     const V3<B> y = ct * jy - st * jx;
@@ -55,7 +73,7 @@ void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const dou
     store3(w.point, k, oj);
     store3(w.plucker, k, cross(oj, z));
     const double* lc = arm.com + 3 * k;
-    store3(w.com, k, oj + (B(lc[0]) * x + B(lc[1]) * y + B(lc[2]) * z));
+    store3(w.com, k, oj + combine(lc[0], lc[1], lc[2], x, y, z));
     // R I Rᵀ: T = R I, then the upper triangle of T Rᵀ (R[i][j] = component i of axis j).
     const double* in = arm.inertia + 6 * k;
     const double I[3][3] = {{in[0], in[1], in[2]}, {in[1], in[3], in[4]}, {in[2], in[4], in[5]}};
