@@ -6,6 +6,7 @@
 #include "armtune/config/config.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "study_common.hpp"
+#include "tune_signals.hpp"
 #ifdef ARMTUNE_WITH_MPI
 #include "mpi/job_list_mpi.hpp"
 #endif
@@ -23,6 +24,8 @@ std::vector<std::size_t> run_here(const JobList& jobs, const OutputFolder& out, 
                                   JobProgress& progress) {
   std::vector<std::size_t> held;
   for (std::size_t k : pending) {
+    if (const int sig = InterruptGuard::signal(); sig != 0)  // the last job ended after the signal
+      throw JobInterrupted(sig, "before " + jobs.label(k));
     std::optional<OutputFolder::Job> job = out.try_job(jobs.dir(k));
     if (!job) {
       held.push_back(k);
@@ -141,7 +144,22 @@ JobListOutcome run_job_list(const JobList& jobs, const JobFolder& folder, const 
     std::fprintf(stderr, "%s: skipping %zu finished %s%s (of %zu); %zu to do\n", folder.command.c_str(), finished,
                  jobs.noun(), slice.c_str(), finished + pending.size(), pending.size());
   JobProgress progress(jobs, folder.command, finished, pending.size());
-  const std::vector<std::size_t> held = run_here(jobs, out, pending, progress);
+  std::vector<std::size_t> held;
+  {
+    std::optional<InterruptGuard> guard;
+    if (jobs.interruptible()) guard.emplace();
+    try {
+      held = run_here(jobs, out, pending, progress);
+    } catch (const JobInterrupted& e) {
+      std::size_t done = 0;
+      const std::size_t left = unfinished_jobs(jobs, 0, 0, done).size();
+      std::fprintf(stderr,
+                   "%s: interrupted by %s %s; %zu of %zu %s finished; run the same command again to continue "
+                   "(no summary yet)\n",
+                   folder.command.c_str(), signal_name(e.signal), e.where.c_str(), done, done + left, jobs.noun());
+      return {128 + e.signal, std::nullopt};
+    }
+  }
   if (!held.empty())
     std::fprintf(stderr, "%s: %zu %s held by another process, left to it: %s\n", folder.command.c_str(), held.size(),
                  jobs.noun(), unfinished_labels(jobs, held).c_str());

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,20 @@ class JobList {
   virtual JobResult run(std::size_t k) const = 0;
   // What a job is called in counts: "runs" (tuning runs), "points" (sweep points).
   virtual const char* noun() const { return "runs"; }
+  // True when run() stops at SIGINT / SIGTERM by throwing JobInterrupted after saving what it
+  // did (a tuning run's checkpoint): run_job_list then installs the noting handlers
+  // (tune_signals.hpp) while its jobs run. Else a signal ends the process as usual.
+  virtual bool interruptible() const { return false; }
+};
+
+// Thrown by JobList::run when a signal stopped the job where it could save its state; `where`
+// names the job and that state, e.g. "aspso run 2/5 after 120 of 1860 evaluations (checkpoint in …)".
+class JobInterrupted : public std::runtime_error {
+ public:
+  JobInterrupted(int signal, const std::string& where)
+      : std::runtime_error("interrupted: " + where), signal(signal), where(where) {}
+  int signal;
+  std::string where;
 };
 
 // The output folder of a job list and the settings that bind it: its marker
@@ -109,6 +124,10 @@ void validate(Distribution& d);
 // for a shard whose slice is done while other jobs are not (it says so on stderr), 1 when jobs
 // failed or are held by others (it names them). A failing job stops a single process (its
 // exception propagates, as before); under MPI the other jobs go on and rank 0 names it.
+// SIGINT / SIGTERM in one process or a shard, with an interruptible list: the running job saves
+// its state and stops, no further job starts, and the exit code is 128 + the signal (one line
+// on stderr says where it stopped); the same command continues. Under MPI a signal ends the run
+// abruptly (mpirun forwards it), and the checkpoints continue it.
 JobListOutcome run_job_list(const JobList& jobs, const JobFolder& folder, const Distribution& d);
 
 // Stages a job's files in its unit and commits them (the last file is the marker, moved last).

@@ -121,9 +121,14 @@ JobResult TuneJobList::run(std::size_t k) const {
     if (from)
       std::fprintf(stderr, "%s: %s: continuing from %s (%ld evaluations done)\n", what_.c_str(), j.label.c_str(),
                    checkpoint_dir(j.dir).c_str(), from->counters.evaluations);
-    TuneSession session(j.dir, inv, fingerprint, j.tuning, from, /*signals=*/false);
+    TuneSession session(j.dir, inv, fingerprint, j.tuning, from, /*handlers=*/false);
     TuneResult r = tune(*j.x, j.tuning, j.seed, /*progress=*/true, what_ + " " + j.label, session.hooks(j.ensemble));
-    session.finish(r);  // a complete run: its checkpoint goes (the commit follows)
+    const int code = session.finish(r);  // a complete run: its checkpoint goes (the commit follows)
+    // stopped by a signal at an iteration (NLopt: an evaluation) whose state the checkpoint holds
+    if (TuneSession::interrupted(r))
+      throw JobInterrupted(code - 128, "during " + j.label + " after " + std::to_string(r.opt.evaluations) + " of " +
+                                           std::to_string(j.tuning.stop.max_evaluations) +
+                                           " evaluations (checkpoint in " + checkpoint_dir(j.dir) + ")");
     return r;
   };
   TuneResult r;

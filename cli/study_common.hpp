@@ -80,6 +80,7 @@ class TuneJobList : public JobList {
   std::string start_note(std::size_t k) const override;
   bool finished(std::size_t k) const override;
   JobResult run(std::size_t k) const override;
+  bool interruptible() const override { return true; }
 
  private:
   std::size_t count_;

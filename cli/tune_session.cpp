@@ -28,7 +28,7 @@ std::string shell_word(const std::string& s) {
 }  // namespace
 
 TuneSession::TuneSession(std::string dir, TuneInvocation inv, std::string fingerprint, const TuningConfig& t,
-                         const TuneCheckpoint* resume, bool signals)
+                         const TuneCheckpoint* resume, bool handlers)
     : dir_(std::move(dir)),
       inv_(std::move(inv)),
       fingerprint_(std::move(fingerprint)),
@@ -37,7 +37,7 @@ TuneSession::TuneSession(std::string dir, TuneInvocation inv, std::string finger
       budget_(t.stop.max_evaluations),
       every_(t.checkpoint_every),
       resume_(resume),
-      signals_(signals),
+      handlers_(handlers),
       faults_(FaultHooks::from_environment()) {
   if (resume_ && resume_->fingerprint != fingerprint_)
     throw ConfigError(checkpoint_state_path(dir_) + ": fingerprint " + resume_->fingerprint + ", but " + inv_.x.config +
@@ -53,7 +53,7 @@ TuneHooks TuneSession::hooks(const Ensemble* ensemble) {
   TuneHooks h;
   h.ensemble = ensemble;
   h.observer = [this](const IterationRecord& r) { on_record(r); };
-  if (signals_) control_.stop_requested = [] { return InterruptGuard::signal() != 0; };
+  control_.stop_requested = [] { return InterruptGuard::signal() != 0; };
   if (is_swarm(optimizer_)) {
     control_.checkpoint = [this](const SwarmCheckpoint& s, const std::vector<IterationRecord>& log,
                                  const char* reason) { on_swarm_boundary(s, log, reason); };
@@ -69,7 +69,7 @@ TuneHooks TuneSession::hooks(const Ensemble* ensemble) {
   before_ = resume_ ? resume_->counters : CostCounters{};
   h.counters_before = before_;
   h.cost_ready = [this](const TuningCost& cost) { start(cost); };
-  if (signals_) guard_ = std::make_unique<InterruptGuard>();
+  if (handlers_) guard_ = std::make_unique<InterruptGuard>();
   return h;
 }
 
@@ -155,6 +155,7 @@ int TuneSession::finish(const TuneResult& r) {
     return 0;
   }
   const int sig = InterruptGuard::signal();
+  if (!handlers_) return 128 + sig;  // the job list reports it
   const std::string done =
       r.opt.log.empty() ? "no iteration done yet" : "iteration " + std::to_string(r.opt.log.back().iteration) + " done";
   std::fprintf(stderr,

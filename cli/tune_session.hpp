@@ -39,16 +39,17 @@ class TuneSession {
   // dir: the run's --out. inv: what was asked (stored in the checkpoint). fingerprint:
   // tune_fingerprint of the run. resume: the checkpoint being continued, or null for a fresh run;
   // ConfigError (exit 2, nothing written) when its fingerprint is not `fingerprint`.
-  // signals = false (a run of a study, sweep or benchmark, study_common.hpp): no handlers, no
-  // interrupt poll — a signal ends the process and the checkpoint continues the run next time.
+  // handlers = false (a run of a study, sweep or benchmark, study_common.hpp): the session polls
+  // the signal note but installs no handlers — the job list does (run_job_list) and reports the
+  // interrupt; without them a signal ends the process and the checkpoint continues the run.
   TuneSession(std::string dir, TuneInvocation inv, std::string fingerprint, const TuningConfig& t,
-              const TuneCheckpoint* resume, bool signals = true);
+              const TuneCheckpoint* resume, bool handlers = true);
   ~TuneSession();
   TuneSession(const TuneSession&) = delete;
   TuneSession& operator=(const TuneSession&) = delete;
 
   // The hooks of tune() (tune_outputs.hpp): progress.jsonl, the interrupt poll, the checkpoint.
-  // Installs the signal handlers (until the session ends) unless constructed without signals.
+  // Installs the signal handlers (until the session ends) unless constructed without handlers.
   TuneHooks hooks(const Ensemble* ensemble);
 
   // True when the run ended on a signal (stop_reason "interrupted").
@@ -57,7 +58,8 @@ class TuneSession {
   // iterations_done, evaluations_done, resume}} to a record.
   void annotate(nlohmann::json& record, const TuneResult& r) const;
   // After the results are written: a complete run removes the checkpoint and returns 0; an
-  // interrupted one prints its one line on stderr and returns 128 + the signal.
+  // interrupted one keeps it and returns 128 + the signal (with handlers, after printing its one
+  // line on stderr).
   int finish(const TuneResult& r);
 
  private:
@@ -76,7 +78,7 @@ class TuneSession {
   std::size_t budget_;
   std::size_t every_;
   const TuneCheckpoint* resume_;
-  bool signals_;
+  bool handlers_;
   FaultHooks faults_;
   RunControl control_;
   std::unique_ptr<InterruptGuard> guard_;

@@ -6,19 +6,18 @@
 // refused with exit code 2 and nothing overwritten; a bad [study] value rejected by every command;
 // sweep-weights' five cases with the weights actually scaled in each case's record.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "armtune/analysis/study_summary.hpp"
 #include "cli_helpers.hpp"
@@ -147,39 +146,62 @@ TEST(CliStudy, SeedsAndResultsIndependentOfOptimiserSetAndThreads) {
   EXPECT_EQ(test::read_json(d3 / "runs/pso/1/record.json")["seed"].get<std::uint64_t>(), study_run_seed(5, 1));
 }
 
-// A study killed inside a run (kill -9 at the iteration record with 16 evaluations, before that
-// iteration's checkpoint): the re-run continues each cut run from its checkpoint — the swarm from
-// its last state, NLopt by replaying its evaluations — and ends with the results of a study never
-// killed, byte for byte in summary.csv and bit for bit in every run's best J and θ. The finished
-// runs leave no checkpoint behind.
-TEST(CliStudy, ARunCutByAKillContinuesFromItsCheckpoint) {
+// A study cut inside a run of `opt` by `fault` (an ARMTUNE_FAULT_* hook) against the same study
+// uncut: `check_cut` looks at the cut study's process and folder, then the re-run must continue
+// the cut run from its checkpoint — the swarm from its last state, NLopt by replaying its
+// evaluations — and end with the results of a study never cut, byte for byte in summary.csv and
+// bit for bit in every run's best J and θ, leaving no checkpoint behind.
+void expect_cut_study_continues(const std::string& name, const std::string& opt, const std::string& fault,
+                                const std::function<void(const test::CliOutput&, const fs::path&)>& check_cut) {
+  SCOPED_TRACE(name + " " + opt);
+  std::string tag = opt;  // the optimiser's folder under runs/ (':' -> '_')
+  for (char& c : tag) c = c == ':' ? '_' : c;
   const std::string tiny = kTinyScenario + " --set tuning.nlopt.record_every=4 --budget 24";
-  for (const char* opt : {"aspso", "nlopt:GN_CRS2_LM"}) {
-    SCOPED_TRACE(opt);
-    std::string tag = opt;  // the optimiser's folder under runs/ (':' -> '_')
-    for (char& c : tag) c = c == ':' ? '_' : c;
-    const fs::path whole = test::scratch_dir() / ("whole_" + tag), cut = test::scratch_dir() / ("cut_" + tag);
-    const std::string args = "study" + tiny + " --optimizers " + opt + " --runs 2 --threads 1 --out '";
-    ASSERT_EQ(test::run_cli(args + whole.string() + "'", "whole_" + tag).code, 0);
-    const test::CliOutput k = test::run_shell(
-        "ARMTUNE_FAULT_KILL_AFTER=16 '" + std::string(ARMTUNE_CLI) + "' " + args + cut.string() + "'", "cut_" + tag);
-    EXPECT_NE(k.code, 0) << "the fault hook must kill the study";
-    const fs::path run1 = cut / "runs" / tag / "1";
-    ASSERT_TRUE(fs::exists(run1 / "checkpoint/state.json")) << "the cut run left its checkpoint";
-    EXPECT_FALSE(fs::exists(run1 / "record.json"));
-    const test::CliOutput again = test::run_cli(args + cut.string() + "'", "again_" + tag);
-    ASSERT_EQ(again.code, 0) << again.err;
-    EXPECT_NE(again.err.find("continuing from"), std::string::npos) << again.err;
-    EXPECT_EQ(test::read_text(cut / "summary.csv"), test::read_text(whole / "summary.csv"));
-    for (const char* r : {"1", "2"}) {
-      const json a = test::read_json(whole / "runs" / tag / r / "record.json"),
-                 b = test::read_json(cut / "runs" / tag / r / "record.json");
-      EXPECT_EQ(a["best_J"], b["best_J"]) << r;
-      EXPECT_EQ(a["best_x_normalised"], b["best_x_normalised"]) << r;
-      EXPECT_EQ(a["evaluations"], b["evaluations"]) << r;
-      EXPECT_FALSE(fs::exists(cut / "runs" / tag / r / "checkpoint")) << r;
-    }
+  const fs::path whole = test::scratch_dir() / (name + "_whole_" + tag), cut = test::scratch_dir() / (name + "_" + tag);
+  const std::string args = "study" + tiny + " --optimizers " + opt + " --runs 2 --threads 1 --out '";
+  ASSERT_EQ(test::run_cli(args + whole.string() + "'", name + "_whole_" + tag).code, 0);
+  const test::CliOutput c =
+      test::run_shell(fault + " '" + std::string(ARMTUNE_CLI) + "' " + args + cut.string() + "'", name + "_" + tag);
+  const fs::path run1 = cut / "runs" / tag / "1";
+  ASSERT_TRUE(fs::exists(run1 / "checkpoint/state.json")) << "the cut run left its checkpoint";
+  EXPECT_FALSE(fs::exists(run1 / "record.json"));
+  check_cut(c, cut / "runs" / tag);
+  const test::CliOutput again = test::run_cli(args + cut.string() + "'", name + "_again_" + tag);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.err.find("continuing from"), std::string::npos) << again.err;
+  EXPECT_EQ(test::read_text(cut / "summary.csv"), test::read_text(whole / "summary.csv"));
+  for (const char* r : {"1", "2"}) {
+    const json a = test::read_json(whole / "runs" / tag / r / "record.json"),
+               b = test::read_json(cut / "runs" / tag / r / "record.json");
+    EXPECT_EQ(a["best_J"], b["best_J"]) << r;
+    EXPECT_EQ(a["best_x_normalised"], b["best_x_normalised"]) << r;
+    EXPECT_EQ(a["evaluations"], b["evaluations"]) << r;
+    EXPECT_FALSE(fs::exists(cut / "runs" / tag / r / "checkpoint")) << r;
   }
+}
+
+// kill -9 at the iteration record with 16 evaluations, before that iteration's checkpoint.
+TEST(CliStudy, ARunCutByAKillContinuesFromItsCheckpoint) {
+  for (const char* opt : {"aspso", "nlopt:GN_CRS2_LM"})
+    expect_cut_study_continues("kill", opt, "ARMTUNE_FAULT_KILL_AFTER=16",
+                               [](const test::CliOutput& c, const fs::path&) {
+                                 EXPECT_NE(c.code, 0) << "the fault hook must kill the study";
+                               });
+}
+
+// Ctrl-C (SIGINT, here raised by the fault hook once 12 evaluations are done) stops a study at the
+// running run's next iteration (NLopt: evaluation): its checkpoint is written, no other run
+// starts, no summary is written, the exit code is 130 and one line says where it stopped.
+TEST(CliStudy, CtrlCStopsAtAnIterationAndTheSameCommandContinues) {
+  for (const std::string opt : {"aspso", "nlopt:GN_CRS2_LM"})
+    expect_cut_study_continues(
+        "int", opt, "ARMTUNE_FAULT_INTERRUPT_AFTER=12", [&](const test::CliOutput& c, const fs::path& runs) {
+          EXPECT_EQ(c.code, 130) << c.err;
+          EXPECT_NE(c.err.find("study: interrupted by SIGINT during " + opt + " run 1/2"), std::string::npos) << c.err;
+          EXPECT_NE(c.err.find("0 of 2 runs finished; run the same command again"), std::string::npos) << c.err;
+          EXPECT_FALSE(fs::exists(runs / "2")) << "no run starts after the signal";
+          EXPECT_FALSE(fs::exists(runs.parent_path().parent_path() / "summary.csv"));
+        });
 }
 
 TEST(CliStudy, BadStudyValuesFailEveryCommand) {
