@@ -82,9 +82,14 @@ int run_simulate(const SimulateOptions& o) {
   Progress progress("simulate " + law + " on the " + plant + " plant, " +
                     std::to_string(x.scenario.horizon).substr(0, 5) + " s");
   SimulatePath path;
-  TimeseriesStream csv;
+  Unit& files = folder.unit();
+  // timeseries.csv goes to its staged file while the run goes on (committed with record.json)
+  StagedStream series = files.stage_stream("timeseries.csv");
+  TimeseriesStream csv([&series](const std::string& text) { series.write(text.data(), text.size()); });
   const RunResult r = run_once(
       x, lanes, [&](double f) { progress.update(f); }, path, csv);
+  csv.finish(r.trace);
+  series.commit();
   const double wall = progress.elapsed();
   progress.done(run_status_to_string(r.status));
 
@@ -99,8 +104,6 @@ int run_simulate(const SimulateOptions& o) {
   rec["simd"] = {{"target", path.target}, {"lanes", path.lanes}};
   rec["wall_seconds"] = wall;
   rec["us_per_tick"] = r.ticks > 0 ? 1e6 * wall / static_cast<double>(r.ticks) : 0.0;
-  Unit& files = folder.unit();
-  files.stage("timeseries.csv", csv.take(r.trace));
   files.stage("record.json", rec.dump(2) + "\n");
   files.commit();
 

@@ -207,7 +207,66 @@ void Unit::stage(const std::string& name, const std::string& content) {
     staged_.clear();
     throw;
   }
+  add_staged(name);
+}
+
+void Unit::add_staged(const std::string& name) {
   if (std::find(staged_.begin(), staged_.end(), name) == staged_.end()) staged_.push_back(name);
+}
+
+StagedStream Unit::stage_stream(const std::string& name) {
+  const fs::path p = fs::path(meta(dir_, "staging")) / name;
+  std::error_code ec;
+  fs::create_directories(p.parent_path(), ec);
+  if (ec) throw std::runtime_error("cannot write " + p.string() + ": " + ec.message());
+  return StagedStream(*this, name, p.string());
+}
+
+StagedStream::StagedStream(Unit& unit, std::string name, std::string path)
+    : unit_(&unit), name_(std::move(name)), path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+}
+
+StagedStream::StagedStream(StagedStream&& o) noexcept
+    : unit_(o.unit_), name_(std::move(o.name_)), path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), fd_(o.fd_) {
+  o.fd_ = -1;
+  o.tmp_.clear();
+}
+
+StagedStream::~StagedStream() {
+  if (fd_ >= 0) ::close(fd_);
+  if (tmp_.empty()) return;
+  // not committed (a failed write, a failed run): the unit's staging goes, as after a failed stage()
+  ::unlink(tmp_.c_str());
+  std::error_code ec;
+  fs::remove_all(meta(unit_->dir_, "staging"), ec);
+  unit_->staged_.clear();
+}
+
+void StagedStream::write(const char* data, std::size_t size) {
+  if (fd_ < 0) throw std::logic_error("StagedStream::write after commit");
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd_, data + done, size - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+void StagedStream::commit() {
+  if (fd_ < 0) throw std::logic_error("StagedStream::commit twice");
+  const int fd = fd_;
+  fd_ = -1;
+  int err = ::fsync(fd) != 0 ? errno : 0;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err == 0 && ::rename(tmp_.c_str(), path_.c_str()) != 0) err = errno;
+  if (err != 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(err));
+  tmp_.clear();
+  unit_->add_staged(name_);
 }
 
 void Unit::commit(const std::vector<std::string>& keep, const std::string& last) {

@@ -36,7 +36,9 @@ namespace armtune::cli {
 // is stored in the marker so that a refusal can name the settings that differ.
 struct FolderClaim {
   FolderClaim(std::string command_, std::string fingerprint_, nlohmann::json settings_ = nullptr, bool jobs_ = false)
-      : command(std::move(command_)), fingerprint(std::move(fingerprint_)), settings(std::move(settings_)),
+      : command(std::move(command_)),
+        fingerprint(std::move(fingerprint_)),
+        settings(std::move(settings_)),
         jobs(jobs_) {}
   std::string command;
   std::string fingerprint;
@@ -76,6 +78,28 @@ class FolderLock {
   int fd_ = -1;
 };
 
+// One staged file written piece by piece (Unit::stage_stream): into staging/<name>.tmp.<pid>,
+// then `commit` syncs it and renames it to staging/<name>, which the unit's commit then moves
+// like a stage()d file. Not committed, it is removed with the unit's staging when the object
+// ends (as after a failed stage()). `write` may be called
+// from any one thread at a time; it throws std::runtime_error "cannot write <path>: <reason>".
+class StagedStream {
+ public:
+  StagedStream(StagedStream&& o) noexcept;
+  StagedStream& operator=(StagedStream&&) = delete;
+  StagedStream(const StagedStream&) = delete;
+  ~StagedStream();
+  void write(const char* data, std::size_t size);
+  void commit();
+
+ private:
+  friend class Unit;
+  StagedStream(class Unit& unit, std::string name, std::string path);
+  class Unit* unit_;
+  std::string name_, path_, tmp_;
+  int fd_ = -1;
+};
+
 // A set of result files committed as a whole (see the protocol above).
 class Unit {
  public:
@@ -91,6 +115,9 @@ class Unit {
   // Writes `content` to staging/<name> (name: a file name, may contain '/'); throws
   // std::runtime_error "cannot write <path>: <reason>" (ENOSPC, EROFS …) after removing staging.
   void stage(const std::string& name, const std::string& content);
+  // The same for a file written while the command works (a run's time series, written as the
+  // run goes): staged when the returned object's commit() returns.
+  StagedStream stage_stream(const std::string& name);
   // Commits the staged files (record.json last, or `last` when given: the file whose presence
   // marks the unit finished). `keep`: files of the manifest to keep although not staged;
   // every other earlier file goes.
@@ -103,7 +130,9 @@ class Unit {
   std::vector<std::string> files() const;
 
  private:
+  friend class StagedStream;
   void recover();
+  void add_staged(const std::string& name);
   std::string dir_;
   std::vector<std::string> staged_;
 };

@@ -46,6 +46,28 @@ TEST(TimeseriesStream, StreamsTheBytesOfTheFinalTrace) {
   }
 }
 
+// With a writer (what simulate gives it: its staged file) the stretches arrive in order, more than
+// one, and together are the text; a writer's error comes back from finish().
+TEST(TimeseriesStream, AWriterGetsTheTextInStretches) {
+  const Experiment x = load_short("paper.toml", 0.4);
+  for (bool lanes : {false, true}) {
+    SCOPED_TRACE(lanes ? "lanes" : "scalar");
+    std::string got;
+    int pieces = 0;
+    TimeseriesStream stream([&](const std::string& text) {
+      got += text;
+      ++pieces;
+    });
+    const RunResult r = recorded(x, x.controllers.at(Law::rbf_iitsmc), lanes, &stream);
+    stream.finish(r.trace);
+    EXPECT_EQ(got, timeseries_csv(r.trace));
+    EXPECT_GT(pieces, 10) << "the text must be written while the run goes on";
+  }
+  TimeseriesStream failing([](const std::string&) { throw std::runtime_error("cannot write x: No space left"); });
+  const RunResult r = recorded(x, x.controllers.at(Law::itsmc), true, &failing);
+  EXPECT_THROW(failing.finish(r.trace), std::runtime_error);
+}
+
 TEST(TimeseriesStream, WithoutRowsItFormatsTheTraceItIsGiven) {
   const Experiment x = load_short("paper.toml", 0.2);
   const RunResult r = recorded(x, x.controllers.at(Law::itsmc), false, nullptr);

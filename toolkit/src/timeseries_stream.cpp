@@ -1,11 +1,15 @@
 // TimeseriesStream (timeseries_stream.hpp): one formatting thread, fed the count of finished rows.
 #include "armtune/toolkit/timeseries_stream.hpp"
 
+#include <algorithm>
+
 #include "armtune/toolkit/run_record.hpp"
 
 namespace armtune {
 
-TimeseriesStream::TimeseriesStream() : worker_([this] { work(); }) {}
+TimeseriesStream::TimeseriesStream() : TimeseriesStream(Writer()) {}
+
+TimeseriesStream::TimeseriesStream(Writer write) : write_(std::move(write)), worker_([this] { work(); }) {}
 
 TimeseriesStream::~TimeseriesStream() {
   {
@@ -20,13 +24,19 @@ std::function<void(const Trace&, Eigen::Index, bool)> TimeseriesStream::sink() {
   return [this](const Trace& trace, Eigen::Index rows, bool last) { offer(trace, rows, last); };
 }
 
+void TimeseriesStream::flush() {
+  if (!write_ || text_.empty()) return;
+  write_(text_);
+  text_.clear();
+}
+
 void TimeseriesStream::offer(const Trace& trace, Eigen::Index rows, bool last) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (!trace_) {
     text_ = timeseries_csv_header(trace);
-    // the rows of a whole run: about 6 columns per joint of up to 14 characters
-    text_.reserve(text_.size() +
-                  static_cast<std::size_t>(trace.t.size()) * static_cast<std::size_t>(trace.q.cols()) * 6 * 14);
+    // about 6 columns per joint of up to 14 characters: every row kept, or a stretch written on
+    const std::size_t kept = write_ ? std::max<std::size_t>(1, trace.t.size() / 50) : trace.t.size();
+    text_.reserve(text_.size() + kept * static_cast<std::size_t>(trace.q.cols()) * 6 * 14);
   }
   trace_ = &trace;
   ready_ = rows;
@@ -42,11 +52,12 @@ void TimeseriesStream::work() {
     const Trace* trace = trace_;
     const Eigen::Index from = done_, to = ready_;
     lock.unlock();
-    // rows [from, to) are final and the kernel writes only later rows; text_ is this thread's
-    // until it reports them done
+    // rows [from, to) are final and the kernel writes only later rows; text_ and the writer are
+    // this thread's until it reports them done
     std::exception_ptr error;
     try {
       append_timeseries_rows(*trace, from, to, text_);
+      flush();
     } catch (...) {
       error = std::current_exception();
     }
@@ -61,15 +72,20 @@ void TimeseriesStream::work() {
   }
 }
 
-std::string TimeseriesStream::take(const Trace& final_trace) {
+void TimeseriesStream::finish(const Trace& final_trace) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
   }
   changed_.notify_all();
-  worker_.join();
+  if (worker_.joinable()) worker_.join();
   if (error_) std::rethrow_exception(error_);
-  if (!trace_) return timeseries_csv(final_trace);
+  if (!trace_) text_ = timeseries_csv(final_trace);
+  flush();
+}
+
+std::string TimeseriesStream::take(const Trace& final_trace) {
+  finish(final_trace);
   return std::move(text_);
 }
 

@@ -1,11 +1,12 @@
-// timeseries.csv formatted while the run goes on (docs/cli.md, simulate): a second thread turns
-// the rows a recorded run has finished into text, so that writing the file costs the run almost
-// no time. The text is exactly timeseries_csv(the run's trace).
+// timeseries.csv formatted while the run goes on (docs/lanes.md "One run", simulate): a second
+// thread turns the rows a recorded run has finished into text — and, given a writer, hands each
+// stretch on at once (simulate writes it to its staged file) — so that the file costs the run
+// almost no time. The text is exactly timeseries_csv(the run's final trace).
 //
-//   TimeseriesStream stream;
+//   TimeseriesStream stream([&](const std::string& text) { file.write(text.data(), text.size()); });
 //   RunOptions ro;  ro.record = true;  ro.rows = stream.sink();
 //   RunResult r = loop.run(spec, ro);
-//   std::string csv = stream.take(r.trace);   // timeseries_csv(r.trace)
+//   stream.finish(r.trace);   // the file now holds timeseries_csv(r.trace)
 #pragma once
 
 #include <condition_variable>
@@ -21,7 +22,11 @@ namespace armtune {
 
 class TimeseriesStream {
  public:
+  using Writer = std::function<void(const std::string& text)>;
+  // Keeps the text (take()).
   TimeseriesStream();
+  // Hands each formatted stretch to `write`, in order, on the formatting thread.
+  explicit TimeseriesStream(Writer write);
   ~TimeseriesStream();
   TimeseriesStream(const TimeseriesStream&) = delete;
   TimeseriesStream& operator=(const TimeseriesStream&) = delete;
@@ -30,15 +35,19 @@ class TimeseriesStream {
   // last = true it waits until they are formatted (the trace may move after that call).
   std::function<void(const Trace&, Eigen::Index, bool)> sink();
 
-  // The whole text for `final_trace` (the run's trace after it returned): the streamed rows, or —
-  // when the run never called the sink (it was not recorded) — timeseries_csv(final_trace).
-  // Rethrows what the formatting thread threw. Call once.
+  // After the run, with its final trace: stops the thread and completes the text — the streamed
+  // rows, or timeseries_csv(final_trace) when the run never called the sink (not recorded).
+  // Rethrows what the thread threw (a writer's error). Call once; take() calls it.
+  void finish(const Trace& final_trace);
+  // finish() and the whole text (the constructor without a writer).
   std::string take(const Trace& final_trace);
 
  private:
   void offer(const Trace& trace, Eigen::Index rows, bool last);
   void work();
+  void flush();  // hands text_ to the writer (formatting thread, or after it ended)
 
+  Writer write_;
   std::mutex mutex_;
   std::condition_variable changed_;
   const Trace* trace_ = nullptr;
