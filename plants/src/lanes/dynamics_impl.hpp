@@ -31,8 +31,33 @@ inline V3<B> combine(double c0, double c1, double c2, const V3<B>& X, const V3<B
 // about J_z: x = cθ J_x + sθ J_y, y = cθ J_y − sθ J_x, z = J_z. World CoM c = o_k + Σ_c com_c
 // (x, y, z)_c and world inertia R I Rᵀ (R = [x y z]). For a DH placement the extra products
 // are by exact 0s and 1s, so the frames come out with the bits of dynamics.cpp's DH recursion.
+// R I Rᵀ of link k's inertia `in` (xx xy xz yy yz zz, link axes) -> slots 6k.. of `out`: T = R I,
+// then the upper triangle of T Rᵀ (R[i][j] = component i of axis j).
+template <class B>
+inline void rotate_inertia(const double* in, const V3<B>& x, const V3<B>& y, const V3<B>& z, double* out, int k) {
+  const double I[3][3] = {{in[0], in[1], in[2]}, {in[1], in[3], in[4]}, {in[2], in[4], in[5]}};
+  const B Rm[3][3] = {{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}};
+  B T[3][3];
+  if (in[1] == 0.0 && in[2] == 0.0 && in[4] == 0.0) {
+    // principal axes along the link frame (most arm files): T = R diag(I), the terms the full
+    // product adds are exact zeros
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) T[i][j] = Rm[i][j] * B(I[j][j]);
+  } else {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) T[i][j] = Rm[i][0] * B(I[0][j]) + Rm[i][1] * B(I[1][j]) + Rm[i][2] * B(I[2][j]);
+  }
+  int slot = 6 * k;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) store(out, slot++, T[i][0] * Rm[j][0] + T[i][1] * Rm[j][1] + T[i][2] * Rm[j][2]);
+}
+
+// With `twin` (an arm of the same geometry — placements, offsets, centres of mass — but its own
+// inertias, and its workspace), the frames are computed once and written to both workspaces,
+// each with its own arm's rotated inertias: the bits twin's own forward kinematics would give.
 template <class Tag, int N>
-void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const double* q) {
+void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const double* q,
+                        const LaneArmView* twin = nullptr, const DynamicsView* twin_w = nullptr) {
   using B = Vec<Tag>;
   const int n = N > 0 ? N : arm.n;
   V3<B> X{B(1.0), B(0.0), B(0.0)}, Y{B(0.0), B(1.0), B(0.0)}, Z{B(0.0), B(0.0), B(1.0)};
@@ -69,29 +94,21 @@ void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const dou
     const V3<B> x = ct * jx + st * jy;
     const V3<B> y = ct * jy - st * jx;
     const V3<B>& z = jz;
+    const V3<B> pl = cross(oj, z);
+    const double* lc = arm.com + 3 * k;
+    const V3<B> c = oj + combine(lc[0], lc[1], lc[2], x, y, z);
     store3(w.axis, k, z);
     store3(w.point, k, oj);
-    store3(w.plucker, k, cross(oj, z));
-    const double* lc = arm.com + 3 * k;
-    store3(w.com, k, oj + combine(lc[0], lc[1], lc[2], x, y, z));
-    // R I Rᵀ: T = R I, then the upper triangle of T Rᵀ (R[i][j] = component i of axis j).
-    const double* in = arm.inertia + 6 * k;
-    const double I[3][3] = {{in[0], in[1], in[2]}, {in[1], in[3], in[4]}, {in[2], in[4], in[5]}};
-    const B Rm[3][3] = {{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}};
-    B T[3][3];
-    if (in[1] == 0.0 && in[2] == 0.0 && in[4] == 0.0) {
-      // principal axes along the link frame (most arm files): T = R diag(I), the terms the full
-      // product adds are exact zeros
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) T[i][j] = Rm[i][j] * B(I[j][j]);
-    } else {
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) T[i][j] = Rm[i][0] * B(I[0][j]) + Rm[i][1] * B(I[1][j]) + Rm[i][2] * B(I[2][j]);
+    store3(w.plucker, k, pl);
+    store3(w.com, k, c);
+    rotate_inertia(arm.inertia + 6 * k, x, y, z, w.inertia, k);
+    if (twin) {
+      store3(twin_w->axis, k, z);
+      store3(twin_w->point, k, oj);
+      store3(twin_w->plucker, k, pl);
+      store3(twin_w->com, k, c);
+      rotate_inertia(twin->inertia + 6 * k, x, y, z, twin_w->inertia, k);
     }
-    int slot = 6 * k;
-    for (int i = 0; i < 3; ++i)
-      for (int j = i; j < 3; ++j)
-        store(w.inertia, slot++, T[i][0] * Rm[j][0] + T[i][1] * Rm[j][1] + T[i][2] * Rm[j][2]);
     X = x;
     Y = y;
     Z = z;
@@ -237,11 +254,12 @@ void ldlt_solve(const DynamicsView& w, double* x) {
 
 // The six-joint arm (the paper's UR3) gets loops of compile-time length, which unroll; any other
 // length takes the same code with a run-time bound.
+// q = null: the kinematics in w are already at the state's q.
 template <class Tag, int N>
 void forward_dynamics(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
                       const double* tau) {
   using B = Vec<Tag>;
-  forward_kinematics<Tag, N>(arm, w, q);
+  if (q) forward_kinematics<Tag, N>(arm, w, q);
   newton_euler<Tag, N, true, false, false, true>(arm, w, dq, nullptr, nullptr, w.tau);
   composite_rigid_body<Tag, N>(arm, w);
   const int n = N > 0 ? N : arm.n;
@@ -260,13 +278,28 @@ void lane_forward_kinematics(const LaneArmView& arm, const DynamicsView& w, cons
 }
 
 template <class Tag>
-void lane_inverse_dynamics(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
-                           const double* ddq) {
-  lane_forward_kinematics<Tag>(arm, w, q);
+void lane_forward_kinematics_twin(const LaneArmView& arm, const DynamicsView& w, const LaneArmView& twin,
+                                  const DynamicsView& twin_w, const double* q) {
+  if (arm.n == 6)
+    detail::forward_kinematics<Tag, 6>(arm, w, q, &twin, &twin_w);
+  else
+    detail::forward_kinematics<Tag, 0>(arm, w, q, &twin, &twin_w);
+}
+
+template <class Tag>
+void lane_inverse_dynamics_at_kinematics(const LaneArmView& arm, const DynamicsView& w, const double* dq,
+                                         const double* ddq) {
   if (arm.n == 6)
     detail::newton_euler<Tag, 6, true, false, true, true>(arm, w, dq, nullptr, ddq, w.tau);
   else
     detail::newton_euler<Tag, 0, true, false, true, true>(arm, w, dq, nullptr, ddq, w.tau);
+}
+
+template <class Tag>
+void lane_inverse_dynamics(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
+                           const double* ddq) {
+  lane_forward_kinematics<Tag>(arm, w, q);
+  lane_inverse_dynamics_at_kinematics<Tag>(arm, w, dq, ddq);
 }
 
 template <class Tag>

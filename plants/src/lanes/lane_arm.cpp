@@ -127,3 +127,18 @@ LaneArm lane_arm(const ArmModel& model) {
 }
 
 }  // namespace armtune::lanes
+
+namespace armtune::lanes {
+
+bool same_geometry(const LaneArmView& a, const LaneArmView& b) {
+  if (a.n != b.n) return false;
+  const auto same = [](const double* x, const double* y, int count) {
+    for (int i = 0; i < count; ++i)
+      if (!(x[i] == y[i]) || std::signbit(x[i]) != std::signbit(y[i])) return false;
+    return true;
+  };
+  return same(a.rotation, b.rotation, 9 * a.n) && same(a.translation, b.translation, 3 * a.n) &&
+         same(a.theta_offset, b.theta_offset, a.n) && same(a.com, b.com, 3 * a.n);
+}
+
+}  // namespace armtune::lanes

@@ -76,10 +76,11 @@ void lane_external_torque(const LanePlantView& p, const double* t_lanes, const d
 
 namespace detail {
 
-// ddq at (t, q, dq) under the held tau -> kv (AnalyticPlant::acceleration).
+// ddq at (t, q, dq) under the held tau -> kv (AnalyticPlant::acceleration). at_kinematics: w.dyn
+// already holds the kinematics at q (lane_plant_advance_at_kinematics).
 template <class Tag>
 void plant_acceleration(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag>& t, const double* q,
-                        const double* dq, const double* tau, double* kv) {
+                        const double* dq, const double* tau, double* kv, bool at_kinematics = false) {
   using B = Vec<Tag>;
   store(w.time, 0, t);
   const double* const pre[2] = {w.smooth_sign, w.stribeck};
@@ -87,7 +88,7 @@ void plant_acceleration(const LanePlantView& p, const LanePlantWorkView& w, cons
   if (packed) friction_transcendentals<Tag>(p, w, dq);
   external_torque<Tag>(p, w.time, dq, w.tau_net, w.waves, packed ? pre : nullptr);
   for (int i = 0; i < p.arm.n; ++i) store(w.tau_net, i, load<B>(tau, i) - load<B>(w.tau_net, i));
-  lane_forward_dynamics<Tag>(p.arm, w.dyn, q, dq, w.tau_net);
+  lane_forward_dynamics<Tag>(p.arm, w.dyn, at_kinematics ? nullptr : q, dq, w.tau_net);
   for (int i = 0; i < p.arm.n; ++i) store(kv, i, load<B>(w.dyn.ddq, i));
 }
 
@@ -108,12 +109,12 @@ void stage_state(int n, const double* q, const double* dq, double c, const doubl
 // The stages ode3 and RK4 share: k1 at (t, q, dq), k2 at t + h/2 from q + (h/2) k1.
 template <class Tag>
 void first_two_stages(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag>& t, const double* q,
-                      const double* dq, const double* tau) {
+                      const double* dq, const double* tau, bool at_kinematics) {
   using B = Vec<Tag>;
   const int n = p.arm.n;
   const double h = p.h;
   for (int i = 0; i < n; ++i) store(w.kq[0], i, load<B>(dq, i));
-  plant_acceleration<Tag>(p, w, t, q, dq, tau, w.kv[0]);
+  plant_acceleration<Tag>(p, w, t, q, dq, tau, w.kv[0], at_kinematics);
   stage_state<Tag>(n, q, dq, 0.5 * h, w.kq[0], w.kv[0], w, w.kq[1]);
   plant_acceleration<Tag>(p, w, t + B(0.5 * h), w.q_stage, w.dq_stage, tau, w.kv[1]);
 }
@@ -121,11 +122,11 @@ void first_two_stages(const LanePlantView& p, const LanePlantWorkView& w, const 
 // Bogacki–Shampine 3(2), third-order solution only (MATLAB ode3), as AnalyticPlant::step_ode3.
 template <class Tag>
 void step_ode3(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag>& t, double* q, double* dq,
-               const double* tau) {
+               const double* tau, bool at_kinematics) {
   using B = Vec<Tag>;
   const int n = p.arm.n;
   const double h = p.h;
-  first_two_stages<Tag>(p, w, t, q, dq, tau);
+  first_two_stages<Tag>(p, w, t, q, dq, tau, at_kinematics);
   stage_state<Tag>(n, q, dq, 0.75 * h, w.kq[1], w.kv[1], w, w.kq[2]);
   plant_acceleration<Tag>(p, w, t + B(0.75 * h), w.q_stage, w.dq_stage, tau, w.kv[2]);
   const B b1(2.0 / 9.0), b2(1.0 / 3.0), b3(4.0 / 9.0), hb(h);
@@ -139,11 +140,11 @@ void step_ode3(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag
 // Classical RK4, as AnalyticPlant::step_rk4.
 template <class Tag>
 void step_rk4(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag>& t, double* q, double* dq,
-              const double* tau) {
+              const double* tau, bool at_kinematics) {
   using B = Vec<Tag>;
   const int n = p.arm.n;
   const double h = p.h;
-  first_two_stages<Tag>(p, w, t, q, dq, tau);
+  first_two_stages<Tag>(p, w, t, q, dq, tau, at_kinematics);
   stage_state<Tag>(n, q, dq, 0.5 * h, w.kq[1], w.kv[1], w, w.kq[2]);
   plant_acceleration<Tag>(p, w, t + B(0.5 * h), w.q_stage, w.dq_stage, tau, w.kv[2]);
   stage_state<Tag>(n, q, dq, h, w.kq[2], w.kv[2], w, w.kq[3]);
@@ -158,19 +159,36 @@ void step_rk4(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag>
 
 }  // namespace detail
 
+namespace detail {
+
 template <class Tag>
-void lane_plant_advance(const LanePlantView& p, const LanePlantWorkView& w, double* q, double* dq, const double* tau,
-                        const double* first_step) {
+void plant_advance(const LanePlantView& p, const LanePlantWorkView& w, double* q, double* dq, const double* tau,
+                   const double* first_step, bool at_kinematics) {
   using B = Vec<Tag>;
   const B step0 = load<B>(first_step, 0);
   for (int s = 0; s < p.steps_per_tick; ++s) {
     // AnalyticPlant::time(): t0 + steps · h with t0 = 0
     const B t = (step0 + B(static_cast<double>(s))) * B(p.h);
+    const bool known = at_kinematics && s == 0;  // only the first stage of the first step is at q
     if (p.rk4)
-      detail::step_rk4<Tag>(p, w, t, q, dq, tau);
+      detail::step_rk4<Tag>(p, w, t, q, dq, tau, known);
     else
-      detail::step_ode3<Tag>(p, w, t, q, dq, tau);
+      detail::step_ode3<Tag>(p, w, t, q, dq, tau, known);
   }
+}
+
+}  // namespace detail
+
+template <class Tag>
+void lane_plant_advance(const LanePlantView& p, const LanePlantWorkView& w, double* q, double* dq, const double* tau,
+                        const double* first_step) {
+  detail::plant_advance<Tag>(p, w, q, dq, tau, first_step, false);
+}
+
+template <class Tag>
+void lane_plant_advance_at_kinematics(const LanePlantView& p, const LanePlantWorkView& w, double* q, double* dq,
+                                      const double* tau, const double* first_step) {
+  detail::plant_advance<Tag>(p, w, q, dq, tau, first_step, true);
 }
 
 }  // namespace armtune::lanes

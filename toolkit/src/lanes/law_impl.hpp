@@ -267,6 +267,16 @@ void rbf_step(const LoopView& L, const GroupView& g) {
   }
 }
 
+// The law's kinematics at qm into g.dyn; with L.share_kinematics also the plant's into g.plant.dyn
+// (qm is then the state q, where the plant's first stage evaluates).
+template <class Tag>
+void kinematics(const LoopView& L, const GroupView& g, const double* qm) {
+  if (L.share_kinematics)
+    lane_forward_kinematics_twin<Tag>(L.nominal, g.dyn, L.plant.arm, g.plant.dyn, qm);
+  else
+    lane_forward_kinematics<Tag>(L.nominal, g.dyn, qm);
+}
+
 // One control tick of the lanes' law at measured (qm, dqm) and the reference in g -> g.tau_cmd.
 template <class Tag>
 void law_tick(const LoopView& L, const GroupView& g, const double* qm, const double* dqm,
@@ -280,7 +290,8 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
       const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
       store(g.a, i, load<B>(g.ddq_d, i) - param<B>(g, w.kd, i) * ed - param<B>(g, w.kp, i) * e);
     }
-    lane_inverse_dynamics<Tag>(L.nominal, g.dyn, qm, dqm, g.a);
+    kinematics<Tag>(L, g, qm);
+    lane_inverse_dynamics_at_kinematics<Tag>(L.nominal, g.dyn, dqm, g.a);
   } else if (w.law == kItsmc || w.law == kStItsmc) {
     const B alpha = param<B>(g, w.alpha);
     for (int i = 0; i < n; ++i) {
@@ -298,7 +309,8 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
       store(g.z, i, load<B>(g.z, i) + T * p);
       if (w.law == kStItsmc) store(g.v, i, load<B>(g.v, i) - T * param<B>(g, w.k2, i) * sign(s));
     }
-    lane_inverse_dynamics_two_rate<Tag>(L.nominal, g.dyn, qm, dqm, g.v_ref, g.a);
+    kinematics<Tag>(L, g, qm);
+    lane_inverse_dynamics_two_rate_at_kinematics<Tag>(L.nominal, g.dyn, dqm, g.v_ref, g.a);
   } else {
     const B alpha = param<B>(g, w.alpha), delta = param<B>(g, w.delta);
     // |e_i|^α into g.u first: for a uniform group one vector call for all joints
@@ -331,7 +343,8 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
       store(g.a, i, ddq_r - param<B>(g, w.K, i) * s - param<B>(g, w.eta, i) * sat(s / param<B>(g, w.Phi, i)));
       store(g.v_ref, i, load<B>(dqm, i) - s);
     }
-    lane_inverse_dynamics_two_rate<Tag>(L.nominal, g.dyn, qm, dqm, g.v_ref, g.a);
+    kinematics<Tag>(L, g, qm);
+    lane_inverse_dynamics_two_rate_at_kinematics<Tag>(L.nominal, g.dyn, dqm, g.v_ref, g.a);
   }
   for (int i = 0; i < n; ++i) store(g.tau_cmd, i, load<B>(g.dyn.tau, i));
   if (w.law == kRbfIitsmc) rbf_step<Tag>(L, g);

@@ -41,6 +41,9 @@ LoopData::LoopData(const ArmModel& nominal, const ArmModel& true_model, const Sc
   set_reference(scenario);
   set_practical(scenario, true_model);
   set_cost(metrics, cost, bound_check_ticks);
+  // The law measures the true state (no sensor noise) of an arm shaped as its model: the
+  // kinematics it computes at q are the plant's first stage's too (lane_forward_kinematics_twin).
+  view.share_kinematics = view.noise == nullptr && same_geometry(view.nominal, view.plant.arm);
 }
 
 void LoopData::set_reference(const Scenario& scenario) {

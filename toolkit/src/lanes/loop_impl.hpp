@@ -336,7 +336,10 @@ int lane_run(const LoopView& L, const GroupView& g, long max_ticks) {
       stopped += detail::record_stops<Tag>(g, bound, kBound, terms, 1);
       done = done || ceiling || bound;
     }
-    lane_plant_advance<Tag>(L.plant, g.plant, g.q, g.dq, g.tau, g.step);
+    if (L.share_kinematics)  // law_tick left the plant's kinematics at q
+      lane_plant_advance_at_kinematics<Tag>(L.plant, g.plant, g.q, g.dq, g.tau, g.step);
+    else
+      lane_plant_advance<Tag>(L.plant, g.plant, g.q, g.dq, g.tau, g.step);
     done = done || detail::state_checks<Tag>(L, g, done, stopped);
     done = done || detail::horizon_checks<Tag>(L, g, c, done, stopped);
     for (int l = 0; l < V; ++l) ++g.tick[l];

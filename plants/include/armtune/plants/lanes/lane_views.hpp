@@ -56,6 +56,10 @@ struct LaneArmView {
   double gravity[3] = {0.0, 0.0, 0.0};   // base frame, m/s²
 };
 
+// True when b has a's geometry (n, rotation, translation, theta_offset, com: the same bits), so
+// that one forward-kinematics pass serves both (lane_forward_kinematics_twin).
+bool same_geometry(const LaneArmView& a, const LaneArmView& b);
+
 struct LanePlantView {
   LaneArmView arm;
   // friction F(dq) = Fc tanh(dq/ε) + Fv dq [+ (Fs − Fc) exp(−(dq/vs)²) tanh(dq/ε)]
@@ -101,6 +105,12 @@ struct LanePlantWorkView {
 // variant, which uses what the last forward_kinematics left in the workspace.
 template <class Tag>
 void lane_forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const double* q);
+// The kinematics at q of `arm` into w and of `twin` into twin_w, the frames computed once: twin
+// has arm's geometry (rotation, translation, theta_offset, com, n; same_geometry) and its own
+// inertias — the bits of lane_forward_kinematics(twin, twin_w, q).
+template <class Tag>
+void lane_forward_kinematics_twin(const LaneArmView& arm, const DynamicsView& w, const LaneArmView& twin,
+                                  const DynamicsView& twin_w, const double* q);
 // tau = M(q) ddq + C(q,dq) dq + G(q) (armature included) -> w.tau
 template <class Tag>
 void lane_inverse_dynamics(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
@@ -110,14 +120,17 @@ template <class Tag>
 void lane_inverse_dynamics_two_rate(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
                                     const double* v, const double* a);
 template <class Tag>
+void lane_inverse_dynamics_at_kinematics(const LaneArmView& arm, const DynamicsView& w, const double* dq,
+                                         const double* ddq);
+template <class Tag>
 void lane_inverse_dynamics_two_rate_at_kinematics(const LaneArmView& arm, const DynamicsView& w, const double* dq,
                                                   const double* v, const double* a);
 // M(q) -> w.M
 template <class Tag>
 void lane_mass_matrix(const LaneArmView& arm, const DynamicsView& w, const double* q);
-// ddq = M⁻¹ (tau − C dq − G) -> w.ddq (also w.M, w.tau = bias). No positive-definiteness check:
-// the mass matrix of a valid model is positive definite for every q, and a non-finite state
-// propagates as NaN (the closed loop stops the lane).
+// ddq = M⁻¹ (tau − C dq − G) -> w.ddq (also w.M, w.tau = bias); q null: at the kinematics w holds. No
+// positive-definiteness check: the mass matrix of a valid model is positive definite for every q, and a non-finite
+// state propagates as NaN (the closed loop stops the lane).
 template <class Tag>
 void lane_forward_dynamics(const LaneArmView& arm, const DynamicsView& w, const double* q, const double* dq,
                            const double* tau);
@@ -141,6 +154,11 @@ struct DynamicsKernels {
 template <class Tag>
 void lane_plant_advance(const LanePlantView& plant, const LanePlantWorkView& w, double* q, double* dq,
                         const double* tau, const double* first_step);
+// The same when w.dyn already holds the kinematics at q (lane_forward_kinematics_twin): the first
+// stage does not recompute them.
+template <class Tag>
+void lane_plant_advance_at_kinematics(const LanePlantView& plant, const LanePlantWorkView& w, double* q, double* dq,
+                                      const double* tau, const double* first_step);
 // tau_ext = F(dq) + tau_d(t) at per-lane times t (1 slot) -> out (n slots); scratch: n slots.
 template <class Tag>
 void lane_external_torque(const LanePlantView& plant, const double* t, const double* dq, double* out, double* scratch);

@@ -64,6 +64,9 @@ struct LoopView {
   long ticks = 0;       // horizon / T_c
   LaneArmView nominal;  // the controller's model
   LanePlantView plant;  // the true arm, loads, integrator
+  // No sensor noise and the same geometry in both arms: the law's kinematics at q serve the
+  // plant's first stage (LoopData, law_tick, lane_plant_advance_at_kinematics).
+  bool share_kinematics = false;
   LawLayout law;
   // reference q_d,i = offset_i + Σ_c A_ci sin(ω_ci t + φ_ci)
   int components = 0;
