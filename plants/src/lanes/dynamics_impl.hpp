@@ -25,12 +25,6 @@ inline V3<B> combine(double c0, double c1, double c2, const V3<B>& X, const V3<B
   return sum;
 }
 
-// Forward kinematics from joint placements. With X, Y, Z the axes of link k−1's frame and o its
-// origin (the base frame for k = 0), joint k's frame has axes J_c = Σ_r R_k[r][c] (X, Y, Z)_r and
-// origin o + Σ_r p_k[r] (X, Y, Z)_r; link k's frame is that frame turned by θ = q_k + offset_k
-// about J_z: x = cθ J_x + sθ J_y, y = cθ J_y − sθ J_x, z = J_z. World CoM c = o_k + Σ_c com_c
-// (x, y, z)_c and world inertia R I Rᵀ (R = [x y z]). For a DH placement the extra products
-// are by exact 0s and 1s, so the frames come out with the bits of dynamics.cpp's DH recursion.
 // R I Rᵀ of link k's inertia `in` (xx xy xz yy yz zz, link axes) -> slots 6k.. of `out`: T = R I,
 // then the upper triangle of T Rᵀ (R[i][j] = component i of axis j).
 template <class B>
@@ -52,6 +46,12 @@ inline void rotate_inertia(const double* in, const V3<B>& x, const V3<B>& y, con
     for (int j = i; j < 3; ++j) store(out, slot++, T[i][0] * Rm[j][0] + T[i][1] * Rm[j][1] + T[i][2] * Rm[j][2]);
 }
 
+// Forward kinematics from joint placements. With X, Y, Z the axes of link k−1's frame and o its
+// origin (the base frame for k = 0), joint k's frame has axes J_c = Σ_r R_k[r][c] (X, Y, Z)_r and
+// origin o + Σ_r p_k[r] (X, Y, Z)_r; link k's frame is that frame turned by θ = q_k + offset_k
+// about J_z: x = cθ J_x + sθ J_y, y = cθ J_y − sθ J_x, z = J_z. World CoM c = o_k + Σ_c com_c
+// (x, y, z)_c and world inertia R I Rᵀ (R = [x y z]). For a DH placement the extra products
+// are by exact 0s and 1s, so the frames come out with the bits of dynamics.cpp's DH recursion.
 // With `twin` (an arm of the same geometry — placements, offsets, centres of mass — but its own
 // inertias, and its workspace), the frames are computed once and written to both workspaces,
 // each with its own arm's rotated inertias: the bits twin's own forward kinematics would give.
@@ -65,16 +65,14 @@ void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const dou
   // The joint angles' sines first: the vector math is called out of line, and a call in the
   // recursion would spill every frame vector (all vector registers are caller-saved).
   if (w.uniform) {
-    constexpr int V = static_cast<int>(B::size);
-    for (int k0 = 0; k0 < n; k0 += V) {
-      const int m = n - k0 < V ? n - k0 : V;
-      alignas(64) double offset[V];
-      for (int j = 0; j < V; ++j) offset[j] = arm.theta_offset[k0 + (j < m ? j : 0)];
+    for_each_pack<B>(n, [&](int k0, int m) {
+      alignas(64) double offset[B::size];
+      for (int j = 0; j < static_cast<int>(B::size); ++j) offset[j] = arm.theta_offset[k0 + (j < m ? j : 0)];
       B st, ct;
       sincos_lanes(pack_lane0<B>(q, k0, m) + B::load_aligned(offset), st, ct);
       unpack_broadcast(st, w.trig, 2 * k0, m, 2);
       unpack_broadcast(ct, w.trig, 2 * k0 + 1, m, 2);
-    }
+    });
   } else {
     for (int k = 0; k < n; ++k) {
       B st, ct;

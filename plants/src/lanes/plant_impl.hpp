@@ -53,17 +53,14 @@ void external_torque(const LanePlantView& p, const double* t_lanes, const double
 template <class Tag>
 void friction_transcendentals(const LanePlantView& p, const LanePlantWorkView& w, const double* dq) {
   using B = Vec<Tag>;
-  constexpr int V = static_cast<int>(B::size);
-  const int n = p.arm.n;
-  for (int k0 = 0; k0 < n; k0 += V) {
-    const int m = n - k0 < V ? n - k0 : V;
+  for_each_pack<B>(p.arm.n, [&](int k0, int m) {
     const B v = pack_lane0<B>(dq, k0, m);
     unpack_broadcast(xsimd::tanh(v / B(p.smoothing)), w.smooth_sign, k0, m);
     if (p.stribeck) {
       const B u = v / B(p.stribeck_velocity);
       unpack_broadcast(xsimd::exp(-u * u), w.stribeck, k0, m);
     }
-  }
+  });
 }
 
 }  // namespace detail

@@ -166,8 +166,7 @@ void fractional_step_packed(const LoopView& L, const GroupView& g, const typenam
   xsimd::select(advance, B(1.0), B(0.0)).store_aligned(flags);
   const bool step = flags[0] != 0.0;
   const auto lane0 = [&](int slot) { return B(g.params[static_cast<long>(slot) * V]); };
-  for (int j0 = 0; j0 < n; j0 += V) {
-    const int m = n - j0 < V ? n - j0 : V;
+  for_each_pack<B>(n, [&](int j0, int m) {
     B sig = pack_lane0<B>(g.u, j0, m), rate = pack_lane0<B>(g.du, j0, m);
     for (int i = 0; i < w.sections; ++i) {
       const int slot = i * n + j0;
@@ -183,7 +182,7 @@ void fractional_step_packed(const LoopView& L, const GroupView& g, const typenam
     }
     unpack_broadcast(sig, g.sig, j0, m);
     unpack_broadcast(rate, g.rate, j0, m);
-  }
+  });
 }
 
 template <class Tag>
@@ -253,10 +252,8 @@ void rbf_step(const LoopView& L, const GroupView& g) {
     store(g.hidden, i, g.dyn.uniform ? arg : xsimd::exp(arg));
   }
   if (g.dyn.uniform)
-    for (int i0 = 0; i0 < m; i0 += static_cast<int>(B::size)) {
-      const int c = m - i0 < static_cast<int>(B::size) ? m - i0 : static_cast<int>(B::size);
-      unpack_broadcast(xsimd::exp(pack_lane0<B>(g.hidden, i0, c)), g.hidden, i0, c);
-    }
+    for_each_pack<B>(
+        m, [&](int i0, int c) { unpack_broadcast(xsimd::exp(pack_lane0<B>(g.hidden, i0, c)), g.hidden, i0, c); });
   for (int j = 0; j < n; ++j) {
     B y(0.0);
     for (int i = 0; i < m; ++i) y = y + load<B>(g.weights, j * m + i) * load<B>(g.hidden, i);
@@ -315,12 +312,10 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
     const B alpha = param<B>(g, w.alpha), delta = param<B>(g, w.delta);
     // |e_i|^α into g.u first: for a uniform group one vector call for all joints
     if (g.dyn.uniform) {
-      constexpr int V = static_cast<int>(B::size);
-      for (int i0 = 0; i0 < n; i0 += V) {
-        const int c = n - i0 < V ? n - i0 : V;
+      for_each_pack<B>(n, [&](int i0, int c) {
         const B e = pack_lane0<B>(qm, i0, c) - pack_lane0<B>(g.q_d, i0, c);
         unpack_broadcast(xsimd::pow(xsimd::abs(e), alpha), g.u, i0, c);
-      }
+      });
     } else {
       for (int i = 0; i < n; ++i) store(g.u, i, xsimd::pow(xsimd::abs(load<B>(qm, i) - load<B>(g.q_d, i)), alpha));
     }

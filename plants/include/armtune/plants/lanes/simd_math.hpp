@@ -75,6 +75,12 @@ inline void store(double* p, int i, const B& v) {
 // values, so the same bits as per slot. pack_lane0 gathers lane 0 of slots first, first + stride,
 // … and pads with the first; unpack_broadcast writes element j back to every lane of its slot,
 // unpack_lane0 to lane 0 alone (for state only the packed path reads).
+// f(first, count) for each pack of a run of n slots: B::size slots each, the last one shorter.
+template <class B, class F>
+inline void for_each_pack(int n, F&& f) {
+  constexpr int V = static_cast<int>(B::size);
+  for (int first = 0; first < n; first += V) f(first, n - first < V ? n - first : V);
+}
 template <class B>
 inline B pack_lane0(const double* p, int first, int count, int stride = 1) {
   constexpr int V = static_cast<int>(B::size);
