@@ -2,6 +2,7 @@
 // units; folder_claim.cpp: opening a folder and its marker). Private to cli/.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,27 @@ std::string meta(const std::string& dir, const std::string& name);
 std::string read_all(const std::string& path);
 // The file's non-empty lines (none when it cannot be read).
 std::vector<std::string> read_lines(const std::string& path);
-// Writes path through path.tmp.<pid> and a rename, with fsync; throws std::runtime_error
-// "cannot write <path>: <reason>".
+// A file written through path.tmp.<pid>: write() appends, commit() syncs, closes and renames it
+// into place; not committed, the temporary is removed when the object ends. Both throw
+// std::runtime_error "cannot write <path>: <reason>" (the temporary then goes with the object).
+class DurableFile {
+ public:
+  explicit DurableFile(std::string path);
+  DurableFile(DurableFile&& o) noexcept;
+  DurableFile& operator=(DurableFile&&) = delete;
+  DurableFile(const DurableFile&) = delete;
+  ~DurableFile();
+  void write(const char* data, std::size_t size);
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  [[noreturn]] void fail(int err) const;
+  std::string path_, tmp_;
+  int fd_ = -1;
+};
+
+// Writes path through path.tmp.<pid> and a rename, with fsync (a DurableFile written at once).
 void write_durable(const std::string& path, const std::string& content);
 
 }  // namespace armtune::cli::detail

@@ -41,34 +41,52 @@ std::vector<std::string> read_lines(const std::string& path) {
   return out;
 }
 
-void write_durable(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  auto fail = [&](int err) {
-    if (fd >= 0) ::close(fd);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
-  };
-  if (fd < 0) fail(errno);
+DurableFile::DurableFile(std::string path)
+    : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail(errno);
+}
+
+DurableFile::DurableFile(DurableFile&& o) noexcept : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), fd_(o.fd_) {
+  o.fd_ = -1;
+  o.tmp_.clear();
+}
+
+DurableFile::~DurableFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!tmp_.empty()) ::unlink(tmp_.c_str());
+}
+
+void DurableFile::fail(int err) const { throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(err)); }
+
+void DurableFile::write(const char* data, std::size_t size) {
+  if (fd_ < 0) throw std::logic_error("DurableFile::write after commit");
   std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+  while (done < size) {
+    const ssize_t n = ::write(fd_, data + done, size - done);
     if (n < 0) {
       if (errno == EINTR) continue;
       fail(errno);
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
-  }
+}
+
+void DurableFile::commit() {
+  if (fd_ < 0) throw std::logic_error("DurableFile::commit twice");
+  const int fd = fd_;
+  fd_ = -1;
+  int err = ::fsync(fd) != 0 ? errno : 0;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err == 0 && ::rename(tmp_.c_str(), path_.c_str()) != 0) err = errno;
+  if (err != 0) fail(err);
+  tmp_.clear();
+}
+
+void write_durable(const std::string& path, const std::string& content) {
+  DurableFile f(path);
+  f.write(content.data(), content.size());
+  f.commit();
 }
 
 }  // namespace detail
@@ -223,49 +241,26 @@ StagedStream Unit::stage_stream(const std::string& name) {
 }
 
 StagedStream::StagedStream(Unit& unit, std::string name, std::string path)
-    : unit_(&unit), name_(std::move(name)), path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())) {
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
-}
+    : unit_(&unit), name_(std::move(name)), file_(std::move(path)) {}
 
 StagedStream::StagedStream(StagedStream&& o) noexcept
-    : unit_(o.unit_), name_(std::move(o.name_)), path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), fd_(o.fd_) {
-  o.fd_ = -1;
-  o.tmp_.clear();
+    : unit_(o.unit_), name_(std::move(o.name_)), file_(std::move(o.file_)), committed_(o.committed_) {
+  o.committed_ = true;  // the moved-from object owns nothing
 }
 
 StagedStream::~StagedStream() {
-  if (fd_ >= 0) ::close(fd_);
-  if (tmp_.empty()) return;
+  if (committed_) return;
   // not committed (a failed write, a failed run): the unit's staging goes, as after a failed stage()
-  ::unlink(tmp_.c_str());
   std::error_code ec;
   fs::remove_all(meta(unit_->dir_, "staging"), ec);
   unit_->staged_.clear();
 }
 
-void StagedStream::write(const char* data, std::size_t size) {
-  if (fd_ < 0) throw std::logic_error("StagedStream::write after commit");
-  std::size_t done = 0;
-  while (done < size) {
-    const ssize_t n = ::write(fd_, data + done, size - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-}
+void StagedStream::write(const char* data, std::size_t size) { file_.write(data, size); }
 
 void StagedStream::commit() {
-  if (fd_ < 0) throw std::logic_error("StagedStream::commit twice");
-  const int fd = fd_;
-  fd_ = -1;
-  int err = ::fsync(fd) != 0 ? errno : 0;
-  if (::close(fd) != 0 && err == 0) err = errno;
-  if (err == 0 && ::rename(tmp_.c_str(), path_.c_str()) != 0) err = errno;
-  if (err != 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(err));
-  tmp_.clear();
+  file_.commit();
+  committed_ = true;
   unit_->add_staged(name_);
 }
 

@@ -29,6 +29,8 @@
 #include <utility>
 #include <vector>
 
+#include "folder_files.hpp"
+
 namespace armtune::cli {
 
 // Which run a folder holds: the command, and a fingerprint of the settings that decide its
@@ -96,8 +98,9 @@ class StagedStream {
   friend class Unit;
   StagedStream(class Unit& unit, std::string name, std::string path);
   class Unit* unit_;
-  std::string name_, path_, tmp_;
-  int fd_ = -1;
+  std::string name_;
+  detail::DurableFile file_;
+  bool committed_ = false;
 };
 
 // A set of result files committed as a whole (see the protocol above).
