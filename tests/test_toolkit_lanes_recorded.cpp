@@ -169,7 +169,8 @@ TEST(LanesRecorded, EveryLaneStreamsTheMetricsOfItsOwnRun) {
 // with Stribeck friction, sensor noise and a delay on; and the batch must then run other θ as before.
 TEST(LanesRecorded, ARecordedRunPacksItsJointsWithTheBitsOfABatchLane) {
   Experiment x = load_short("paper.toml", 0.3,
-                            {"scenario.impact=[{time=0.1, amplitude=[5,5,2,0.2,0.2,0.05], duration=0.0}]",
+                            {"scenario.impact=[{time=0.1, amplitude=[5,5,2,0.2,0.2,0.05], duration=0.0}, "
+                             "{time=0.15, amplitude=[-3,2,1,0.1,-0.1,0.02], duration=0.05}]",
                              "scenario.practical.noise_q_std=1e-4", "scenario.practical.delay_ticks=2"});
   x.true_model.friction.stribeck = true;
   const ControllerSpec base = x.controllers.at(Law::rbf_iitsmc);

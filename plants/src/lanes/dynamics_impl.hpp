@@ -7,24 +7,6 @@
 namespace armtune::lanes {
 namespace detail {
 
-// c0 X + c1 Y + c2 Z, left to right, without the terms whose (lane-invariant) coefficient is an
-// exact 0 and without the multiply by an exact 1: a DH or axis-aligned URDF placement is mostly
-// 0s and 1s, and the skipped terms would add exact zeros.
-template <class B>
-inline V3<B> combine(double c0, double c1, double c2, const V3<B>& X, const V3<B>& Y, const V3<B>& Z) {
-  const double c[3] = {c0, c1, c2};
-  const V3<B>* v[3] = {&X, &Y, &Z};
-  V3<B> sum{B(0.0), B(0.0), B(0.0)};
-  bool first = true;
-  for (int k = 0; k < 3; ++k) {
-    if (c[k] == 0.0) continue;
-    const V3<B> term = c[k] == 1.0 ? *v[k] : B(c[k]) * *v[k];
-    sum = first ? term : sum + term;
-    first = false;
-  }
-  return sum;
-}
-
 // R I Rᵀ of link k's inertia `in` (xx xy xz yy yz zz, link axes) -> slots 6k.. of `out`: T = R I,
 // then the upper triangle of T Rᵀ (R[i][j] = component i of axis j).
 template <class B>
@@ -52,6 +34,9 @@ inline void rotate_inertia(const double* in, const V3<B>& x, const V3<B>& y, con
 // about J_z: x = cθ J_x + sθ J_y, y = cθ J_y − sθ J_x, z = J_z. World CoM c = o_k + Σ_c com_c
 // (x, y, z)_c and world inertia R I Rᵀ (R = [x y z]). For a DH placement the extra products
 // are by exact 0s and 1s, so the frames come out with the bits of dynamics.cpp's DH recursion.
+// The sums are full products without a test per coefficient: a placement that turns about x (DH)
+// takes J_x = X and two-term J_y, J_z, any other all nine terms. Skipping each zero term on its
+// own test cost as much as it saved, and kept the frame in memory (more instructions in all).
 // With `twin` (an arm of the same geometry — placements, offsets, centres of mass — but its own
 // inertias, and its workspace), the frames are computed once and written to both workspaces,
 // each with its own arm's rotated inertias: the bits twin's own forward kinematics would give.
@@ -66,10 +51,8 @@ void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const dou
   // recursion would spill every frame vector (all vector registers are caller-saved).
   if (w.uniform) {
     for_each_pack<B>(n, [&](int k0, int m) {
-      alignas(64) double offset[B::size];
-      for (int j = 0; j < static_cast<int>(B::size); ++j) offset[j] = arm.theta_offset[k0 + (j < m ? j : 0)];
       B st, ct;
-      sincos_lanes(pack_lane0<B>(q, k0, m) + B::load_aligned(offset), st, ct);
+      sincos_lanes(pack_uniform<B>(q, k0, m) + pack_values<B>(arm.theta_offset, k0, m), st, ct);
       unpack_broadcast(st, w.trig, 2 * k0, m, 2);
       unpack_broadcast(ct, w.trig, 2 * k0 + 1, m, 2);
     });
@@ -84,17 +67,25 @@ void forward_kinematics(const LaneArmView& arm, const DynamicsView& w, const dou
   for (int k = 0; k < n; ++k) {
     const double* R = arm.rotation + 9 * k;
     const double* p = arm.translation + 3 * k;
-    const V3<B> jx = combine(R[0], R[3], R[6], X, Y, Z);
-    const V3<B> jy = combine(R[1], R[4], R[7], X, Y, Z);
-    const V3<B> jz = combine(R[2], R[5], R[8], X, Y, Z);
-    const V3<B> oj = p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0 ? o : o + combine(p[0], p[1], p[2], X, Y, Z);
+    V3<B> jx, jy, jz;
+    if (R[0] == 1.0 && R[1] == 0.0 && R[2] == 0.0 && R[3] == 0.0 && R[6] == 0.0) {
+      // a turn about x (every DH placement, the identity included): J_x = X
+      jx = X;
+      jy = B(R[4]) * Y + B(R[7]) * Z;
+      jz = B(R[5]) * Y + B(R[8]) * Z;
+    } else {
+      jx = B(R[0]) * X + B(R[3]) * Y + B(R[6]) * Z;
+      jy = B(R[1]) * X + B(R[4]) * Y + B(R[7]) * Z;
+      jz = B(R[2]) * X + B(R[5]) * Y + B(R[8]) * Z;
+    }
+    const V3<B> oj = o + (B(p[0]) * X + B(p[1]) * Y + B(p[2]) * Z);
     const B st = load<B>(w.trig, 2 * k), ct = load<B>(w.trig, 2 * k + 1);
     const V3<B> x = ct * jx + st * jy;
     const V3<B> y = ct * jy - st * jx;
     const V3<B>& z = jz;
     const V3<B> pl = cross(oj, z);
     const double* lc = arm.com + 3 * k;
-    const V3<B> c = oj + combine(lc[0], lc[1], lc[2], x, y, z);
+    const V3<B> c = oj + (B(lc[0]) * x + B(lc[1]) * y + B(lc[2]) * z);
     store3(w.axis, k, z);
     store3(w.point, k, oj);
     store3(w.plucker, k, pl);

@@ -139,7 +139,7 @@ LanePlantView LanePlantModel::view() const {
 
 LanePlantWork::LanePlantWork(int n, int width) : dynamics_(n, width) {
   const std::size_t un = static_cast<std::size_t>(n);
-  buffer_ = LaneBuffer(14 * un + 1, width);
+  buffer_ = LaneBuffer(12 * un + 1, width);
   view_.dyn = dynamics_.view();
   std::size_t s = 0;
   const auto take = [&](std::size_t slots) {
@@ -154,8 +154,6 @@ LanePlantWork::LanePlantWork(int n, int width) : dynamics_(n, width) {
   for (int i = 0; i < 4; ++i) view_.kv[i] = take(un);
   view_.time = take(1);
   view_.waves = take(un);
-  view_.smooth_sign = take(un);
-  view_.stribeck = take(un);
 }
 
 const DynamicsKernels& dynamics_kernels(SimdTarget target) {

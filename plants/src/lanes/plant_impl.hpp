@@ -10,11 +10,9 @@ namespace armtune::lanes {
 namespace detail {
 
 // loads.cpp's external_torque, per lane: out_i = 0 + F_i(dq_i) + A_i sin(ω_i t + φ_i) + Σ active
-// impacts, in that order. With `pre`, the friction's tanh(dq_i/ε) and exp(−(dq_i/vs)²) come from
-// pre[0] and pre[1] (n slots each, computed by friction_transcendentals), else they are computed here.
+// impacts, in that order.
 template <class Tag>
-void external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out, double* scratch,
-                     const double* const* pre) {
+void external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out, double* scratch) {
   using B = Vec<Tag>;
   const B t = load<B>(t_lanes, 0);
   if (p.disturbance)
@@ -23,17 +21,11 @@ void external_torque(const LanePlantView& p, const double* t_lanes, const double
     B o(0.0);
     if (p.friction) {
       const B v = load<B>(dq, i);
-      const B smooth_sign = pre ? load<B>(pre[0], i) : xsimd::tanh(v / B(p.smoothing));
+      const B smooth_sign = xsimd::tanh(v / B(p.smoothing));
       B fi = B(p.coulomb[i]) * smooth_sign + B(p.viscous[i]) * v;
       if (p.stribeck) {
-        B bump;
-        if (pre) {
-          bump = load<B>(pre[1], i);
-        } else {
-          const B u = v / B(p.stribeck_velocity);
-          bump = xsimd::exp(-u * u);
-        }
-        fi = fi + B(p.static_[i] - p.coulomb[i]) * bump * smooth_sign;
+        const B u = v / B(p.stribeck_velocity);
+        fi = fi + B(p.static_[i] - p.coulomb[i]) * xsimd::exp(-u * u) * smooth_sign;
       }
       o = o + fi;
     }
@@ -48,18 +40,44 @@ void external_torque(const LanePlantView& p, const double* t_lanes, const double
   }
 }
 
-// Uniform vectors: the friction's transcendentals of external_torque for all joints, packed
-// (pack_lane0), the same operations per joint -> w.smooth_sign, w.stribeck.
+// Uniform vectors: tau − external_torque for all joints packed (pack_uniform), external_torque's
+// operations in its order, each element-wise -> w.tau_net (every lane).
 template <class Tag>
-void friction_transcendentals(const LanePlantView& p, const LanePlantWorkView& w, const double* dq) {
+void net_torque_packed(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag>& t, const double* dq,
+                       const double* tau) {
   using B = Vec<Tag>;
+  constexpr int V = static_cast<int>(B::size);
+  if (p.disturbance)
+    for (int k = 0; k < p.waves; ++k) store(w.waves, k, sin_lanes(B(p.wave_omega[k]) * t + B(p.wave_phase[k])));
+  alignas(64) double t0[V];
+  t.store_aligned(t0);  // every lane's time is the same
   for_each_pack<B>(p.arm.n, [&](int k0, int m) {
-    const B v = pack_lane0<B>(dq, k0, m);
-    unpack_broadcast(xsimd::tanh(v / B(p.smoothing)), w.smooth_sign, k0, m);
-    if (p.stribeck) {
-      const B u = v / B(p.stribeck_velocity);
-      unpack_broadcast(xsimd::exp(-u * u), w.stribeck, k0, m);
+    alignas(64) double r[V];
+    B o(0.0);
+    if (p.friction) {
+      const B v = pack_uniform<B>(dq, k0, m);
+      const B smooth_sign = xsimd::tanh(v / B(p.smoothing));
+      B fi = pack_values<B>(p.coulomb, k0, m) * smooth_sign + pack_values<B>(p.viscous, k0, m) * v;
+      if (p.stribeck) {
+        const B u = v / B(p.stribeck_velocity);
+        for (int j = 0; j < V; ++j) {
+          const int i = k0 + (j < m ? j : 0);
+          r[j] = p.static_[i] - p.coulomb[i];
+        }
+        fi = fi + B::load_aligned(r) * xsimd::exp(-u * u) * smooth_sign;
+      }
+      o = o + fi;
     }
+    if (p.disturbance) {
+      for (int j = 0; j < V; ++j) r[j] = w.waves[static_cast<long>(p.wave_of[k0 + (j < m ? j : 0)]) * V];
+      o = o + pack_values<B>(p.amplitude, k0, m) * B::load_aligned(r);
+    }
+    for (int j = 0; j < p.impacts; ++j) {
+      bool active = t0[0] >= p.impact_time[j];
+      if (p.impact_duration[j] != 0.0) active = active && t0[0] < p.impact_time[j] + p.impact_duration[j];
+      o = o + (active ? pack_values<B>(p.impact_amplitude + j * p.arm.n, k0, m) : B(0.0));
+    }
+    unpack_broadcast(pack_uniform<B>(tau, k0, m) - o, w.tau_net, k0, m);
   });
 }
 
@@ -68,7 +86,7 @@ void friction_transcendentals(const LanePlantView& p, const LanePlantWorkView& w
 template <class Tag>
 void lane_external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out,
                           double* scratch) {
-  detail::external_torque<Tag>(p, t_lanes, dq, out, scratch, nullptr);
+  detail::external_torque<Tag>(p, t_lanes, dq, out, scratch);
 }
 
 namespace detail {
@@ -79,12 +97,13 @@ template <class Tag>
 void plant_acceleration(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag>& t, const double* q,
                         const double* dq, const double* tau, double* kv, bool at_kinematics = false) {
   using B = Vec<Tag>;
-  store(w.time, 0, t);
-  const double* const pre[2] = {w.smooth_sign, w.stribeck};
-  const bool packed = w.dyn.uniform && p.friction;
-  if (packed) friction_transcendentals<Tag>(p, w, dq);
-  external_torque<Tag>(p, w.time, dq, w.tau_net, w.waves, packed ? pre : nullptr);
-  for (int i = 0; i < p.arm.n; ++i) store(w.tau_net, i, load<B>(tau, i) - load<B>(w.tau_net, i));
+  if (w.dyn.uniform) {
+    net_torque_packed<Tag>(p, w, t, dq, tau);
+  } else {
+    store(w.time, 0, t);
+    external_torque<Tag>(p, w.time, dq, w.tau_net, w.waves);
+    for (int i = 0; i < p.arm.n; ++i) store(w.tau_net, i, load<B>(tau, i) - load<B>(w.tau_net, i));
+  }
   lane_forward_dynamics<Tag>(p.arm, w.dyn, at_kinematics ? nullptr : q, dq, w.tau_net);
   for (int i = 0; i < p.arm.n; ++i) store(kv, i, load<B>(w.dyn.ddq, i));
 }

@@ -7,13 +7,9 @@
 
 #include "armtune/plants/lanes/simd_math.hpp"
 #include "armtune/toolkit/lanes/loop_views.hpp"
+#include "law_uniform_impl.hpp"
 
 namespace armtune::lanes::detail {
-
-template <class B>
-inline B param(const GroupView& g, int slot, int i = 0) {
-  return load<B>(g.params, slot + i);
-}
 
 // Writes lane `lane` of v into slot `slot` of p (the other lanes keep their values).
 template <class B>
@@ -153,45 +149,13 @@ inline Vec<Tag> section_state(const LawLayout& w, const GroupView& g, int i, int
   return next;
 }
 
-// A uniform group's cascade: the joints packed into vectors (pack_lane0), section by section with
-// the same operations as section_state and fractional_step; the states x and inputs prev are kept
-// in lane 0 only, which is all this path reads (lane_restart refills every lane).
-template <class Tag>
-void fractional_step_packed(const LoopView& L, const GroupView& g, const typename Vec<Tag>::batch_bool_type& advance) {
-  using B = Vec<Tag>;
-  constexpr int V = static_cast<int>(B::size);
-  const LawLayout& w = L.law;
-  const int n = w.n;
-  alignas(64) double flags[V];
-  xsimd::select(advance, B(1.0), B(0.0)).store_aligned(flags);
-  const bool step = flags[0] != 0.0;
-  const auto lane0 = [&](int slot) { return B(g.params[static_cast<long>(slot) * V]); };
-  for_each_pack<B>(n, [&](int j0, int m) {
-    B sig = pack_lane0<B>(g.u, j0, m), rate = pack_lane0<B>(g.du, j0, m);
-    for (int i = 0; i < w.sections; ++i) {
-      const int slot = i * n + j0;
-      B x = pack_lane0<B>(g.x, slot, m);
-      if (step)
-        x = lane0(w.sec_decay + i) * x + lane0(w.sec_prev + i) * pack_lane0<B>(g.prev, slot, m) +
-            lane0(w.sec_now + i) * sig;
-      unpack_lane0(x, g.x, slot, m);
-      unpack_lane0(sig, g.prev, slot, m);
-      const B c = lane0(w.sec_c + i), d = lane0(w.sec_d + i);
-      rate = c * (sig - lane0(w.sec_pole + i) * x) + d * rate;
-      sig = c * x + d * sig;
-    }
-    unpack_broadcast(sig, g.sig, j0, m);
-    unpack_broadcast(rate, g.rate, j0, m);
-  });
-}
-
 template <class Tag>
 void fractional_step(const LoopView& L, const GroupView& g, const typename Vec<Tag>::batch_bool_type& advance) {
   using B = Vec<Tag>;
   const LawLayout& w = L.law;
   const int n = w.n;
   if (g.dyn.uniform) {
-    fractional_step_packed<Tag>(L, g, advance);
+    fractional_step_packed<Tag>(L, g, xsimd::any(advance));  // every lane alike
     return;
   }
   // Joint by joint, so that the signal and its rate stay in registers along the cascade (the
@@ -242,18 +206,18 @@ void rbf_step(const LoopView& L, const GroupView& g) {
   using B = Vec<Tag>;
   const LawLayout& w = L.law;
   const int n = w.n, m = w.nodes;
+  if (g.dyn.uniform) {
+    rbf_step_packed<Tag>(L, g);
+    return;
+  }
   for (int i = 0; i < m; ++i) {
     B d2(0.0);
     for (int k = 0; k < n; ++k) {
       const B diff = param<B>(g, w.centres, i * n + k) - load<B>(g.s, k);
       d2 = d2 + diff * diff;
     }
-    const B arg = -d2 * param<B>(g, w.inv_two_b2, i);
-    store(g.hidden, i, g.dyn.uniform ? arg : xsimd::exp(arg));
+    store(g.hidden, i, xsimd::exp(-d2 * param<B>(g, w.inv_two_b2, i)));
   }
-  if (g.dyn.uniform)
-    for_each_pack<B>(
-        m, [&](int i0, int c) { unpack_broadcast(xsimd::exp(pack_lane0<B>(g.hidden, i0, c)), g.hidden, i0, c); });
   for (int j = 0; j < n; ++j) {
     B y(0.0);
     for (int i = 0; i < m; ++i) y = y + load<B>(g.weights, j * m + i) * load<B>(g.hidden, i);
@@ -313,7 +277,7 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
     // |e_i|^α into g.u first: for a uniform group one vector call for all joints
     if (g.dyn.uniform) {
       for_each_pack<B>(n, [&](int i0, int c) {
-        const B e = pack_lane0<B>(qm, i0, c) - pack_lane0<B>(g.q_d, i0, c);
+        const B e = pack_uniform<B>(qm, i0, c) - pack_uniform<B>(g.q_d, i0, c);
         unpack_broadcast(xsimd::pow(xsimd::abs(e), alpha), g.u, i0, c);
       });
     } else {
@@ -326,7 +290,12 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
       store(g.u, i, value);
       store(g.du, i, slope * ed);
     }
-    if (w.history > 0 && !xsimd::all(started)) fractional_history<Tag>(L, g, !started);
+    if (w.history > 0 && !xsimd::all(started)) {
+      if (g.dyn.uniform)
+        fractional_history_packed<Tag>(L, g);  // every lane at its first tick
+      else
+        fractional_history<Tag>(L, g, !started);
+    }
     fractional_step<Tag>(L, g, w.history > 0 ? (started || !started) : started);
     const B gain = param<B>(g, w.gain);
     for (int i = 0; i < n; ++i) {

@@ -96,8 +96,6 @@ struct LanePlantWorkView {
   double* kv[4] = {nullptr, nullptr, nullptr, nullptr};  // n each
   double* time = nullptr;                                // 1 slot: stage time per lane
   double* waves = nullptr;                               // n slots: the disturbance's sines
-  // uniform vectors (DynamicsView::uniform): tanh(dq/ε) and exp(−(dq/vs)²) per joint, n slots each
-  double *smooth_sign = nullptr, *stribeck = nullptr;
 };
 
 // Inputs and outputs are lane arrays of n slots (q rad, dq and v rad/s, ddq and a rad/s², tau

@@ -21,6 +21,9 @@
 #endif
 
 #include <cmath>
+#include <cstdint>
+#include <type_traits>
+#include <utility>
 
 // xsimd's non-template inline functions on these paths (the scalar argument reduction of sin/cos)
 // get a per-target name, so that the linker cannot hand one target's copy to another
@@ -71,35 +74,67 @@ inline void store(double* p, int i, const B& v) {
 
 // Uniform vectors (DynamicsView::uniform, docs/lanes.md "One run"): every lane carries the same
 // run, so the lanes of a slot are equal, and an element-wise function of `count` (<= B::size)
-// slots can run once on their lane 0 packed into one vector — the same operations on the same
-// values, so the same bits as per slot. pack_lane0 gathers lane 0 of slots first, first + stride,
-// … and pads with the first; unpack_broadcast writes element j back to every lane of its slot,
-// unpack_lane0 to lane 0 alone (for state only the packed path reads).
+// slots can run once on them packed into one vector — the same operations on the same values,
+// so the same bits as per slot. pack_uniform builds the vector of slots first, first + stride, …
+// (padded with the first) by blending whole slot vectors, element j from slot first + j·stride
+// (each of its lanes holds the value); unpack_broadcast writes element j back to every lane of
+// its slot by a permute. Both stay in registers: a vector assembled through memory from scalar
+// stores would wait for the stores (a failed store-to-load forward) on the run's critical path.
 // f(first, count) for each pack of a run of n slots: B::size slots each, the last one shorter.
 template <class B, class F>
 inline void for_each_pack(int n, F&& f) {
   constexpr int V = static_cast<int>(B::size);
   for (int first = 0; first < n; first += V) f(first, n - first < V ? n - first : V);
 }
+namespace pack_detail {
+template <class B, std::size_t J, std::size_t... Is>
+inline B blend_element(const B& into, const B& from, std::index_sequence<Is...>) {
+  return xsimd::select(xsimd::batch_bool_constant<B, (Is == J)...>{}, from, into);
+}
+template <class B, std::size_t J, std::size_t... Is>
+inline B splat_element(const B& v, std::index_sequence<Is...>) {
+  using Index = xsimd::batch<std::uint64_t, typename B::arch_type>;
+  return xsimd::swizzle(v, xsimd::batch_constant<Index, ((void)Is, static_cast<std::uint64_t>(J))...>{});
+}
+// f(std::integral_constant<std::size_t, J>) for J = 0 … sizeof...(Js) − 1
+template <class F, std::size_t... Js>
+inline void each_element(F&& f, std::index_sequence<Js...>) {
+  (f(std::integral_constant<std::size_t, Js>{}), ...);
+}
+}  // namespace pack_detail
 template <class B>
-inline B pack_lane0(const double* p, int first, int count, int stride = 1) {
-  constexpr int V = static_cast<int>(B::size);
-  alignas(64) double a[V];
-  for (int j = 0; j < V; ++j) a[j] = p[static_cast<long>(first + (j < count ? j : 0) * stride) * V];
-  return B::load_aligned(a);
+inline B pack_uniform(const double* p, int first, int count, int stride = 1) {
+  constexpr std::size_t V = B::size;
+  B v = load<B>(p, first);
+  pack_detail::each_element(
+      [&](auto J) {
+        if constexpr (J.value > 0)
+          if (static_cast<int>(J.value) < count)
+            v = pack_detail::blend_element<B, J.value>(v, load<B>(p, first + static_cast<int>(J.value) * stride),
+                                                       std::make_index_sequence<V>{});
+      },
+      std::make_index_sequence<V>{});
+  return v;
 }
 template <class B>
 inline void unpack_broadcast(const B& v, double* p, int first, int count, int stride = 1) {
-  alignas(64) double r[B::size];
-  v.store_aligned(r);
-  for (int j = 0; j < count; ++j) store(p, first + j * stride, B(r[j]));
+  constexpr std::size_t V = B::size;
+  pack_detail::each_element(
+      [&](auto J) {
+        if (static_cast<int>(J.value) < count)
+          store(p, first + static_cast<int>(J.value) * stride,
+                pack_detail::splat_element<B, J.value>(v, std::make_index_sequence<V>{}));
+      },
+      std::make_index_sequence<V>{});
 }
+// Entries first … first + count − 1 of a plain (lane-invariant) array as one vector, padded with
+// the first: the packed counterpart of B(a[i]) per slot.
 template <class B>
-inline void unpack_lane0(const B& v, double* p, int first, int count) {
+inline B pack_values(const double* a, int first, int count) {
   constexpr int V = static_cast<int>(B::size);
   alignas(64) double r[V];
-  v.store_aligned(r);
-  for (int j = 0; j < count; ++j) p[static_cast<long>(first + j) * V] = r[j];
+  for (int j = 0; j < V; ++j) r[j] = a[first + (j < count ? j : 0)];
+  return B::load_aligned(r);
 }
 
 // std::max / std::min semantics per lane ((a < b) ? b : a): a NaN first argument stays.
