@@ -19,11 +19,6 @@ inline void store_lane(double* p, int slot, int lane, const B& v) {
   p[static_cast<long>(slot) * static_cast<long>(B::size) + lane] = tmp[lane];
 }
 
-// sat(x) = x on [−1, 1], ±1 outside (boundary_layer.hpp); NaN stays NaN.
-template <class B>
-inline B sat(const B& x) {
-  return xsimd::select(x > B(1.0), B(1.0), xsimd::select(x < B(-1.0), B(-1.0), x));
-}
 template <class B>
 inline B sign(const B& x) {
   return xsimd::select(x > B(0.0), B(1.0), xsimd::select(x < B(0.0), B(-1.0), B(0.0)));
@@ -34,16 +29,6 @@ inline B psi(const B& x, const B& alpha) {
   const B m = xsimd::pow(xsimd::abs(x), alpha);
   return xsimd::select(x == B(0.0), B(0.0), xsimd::select(x > B(0.0), m, -m));
 }
-// φ_δ(x) = |x|^α sat(x/δ) and its slope, from one |x|^α (boundary_layer.hpp, method.md §2.1).
-// p: |x|^α, computed by the caller (one vector call for all joints of a uniform group).
-template <class B>
-inline void phi_delta(const B& x, const B& p, const B& alpha, const B& delta, B& value, B& slope) {
-  const B ax = xsimd::abs(x);
-  const auto zero = ax == B(0.0);
-  value = xsimd::select(zero, B(0.0), p * sat(x / delta));
-  slope = xsimd::select(zero, B(0.0), xsimd::select(ax <= delta, ((B(1.0) + alpha) * p) / delta, (alpha * p) / ax));
-}
-
 // One Oustaloup section k of s^r over [ω_b, ω_h] (fractional.cpp): its pole and c = zero − pole.
 template <class B>
 inline void oustaloup_section(const B& r, const B& omega_b, const B& ratio, int k, int order, B& pole, B& c) {
@@ -274,21 +259,17 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
     lane_inverse_dynamics_two_rate_at_kinematics<Tag>(L.nominal, g.dyn, dqm, g.v_ref, g.a);
   } else {
     const B alpha = param<B>(g, w.alpha), delta = param<B>(g, w.delta);
-    // |e_i|^α into g.u first: for a uniform group one vector call for all joints
     if (g.dyn.uniform) {
-      for_each_pack<B>(n, [&](int i0, int c) {
-        const B e = pack_uniform<B>(qm, i0, c) - pack_uniform<B>(g.q_d, i0, c);
-        unpack_broadcast(xsimd::pow(xsimd::abs(e), alpha), g.u, i0, c);
-      });
+      rbf_iitsmc_inputs_packed<Tag>(L, g, qm, dqm);
     } else {
       for (int i = 0; i < n; ++i) store(g.u, i, xsimd::pow(xsimd::abs(load<B>(qm, i) - load<B>(g.q_d, i)), alpha));
-    }
-    for (int i = 0; i < n; ++i) {
-      const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
-      B value, slope;
-      phi_delta(e, load<B>(g.u, i), alpha, delta, value, slope);
-      store(g.u, i, value);
-      store(g.du, i, slope * ed);
+      for (int i = 0; i < n; ++i) {
+        const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
+        B value, slope;
+        phi_delta(e, load<B>(g.u, i), alpha, delta, value, slope);
+        store(g.u, i, value);
+        store(g.du, i, slope * ed);
+      }
     }
     if (w.history > 0 && !xsimd::all(started)) {
       if (g.dyn.uniform)
@@ -297,15 +278,19 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
         fractional_history<Tag>(L, g, !started);
     }
     fractional_step<Tag>(L, g, w.history > 0 ? (started || !started) : started);
-    const B gain = param<B>(g, w.gain);
-    for (int i = 0; i < n; ++i) {
-      const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
-      const B kp = param<B>(g, w.kp, i), ki = param<B>(g, w.ki, i);
-      const B s = ed + kp * e + ki * (gain * load<B>(g.sig, i));
-      const B ddq_r = load<B>(g.ddq_d, i) - kp * ed - ki * (gain * load<B>(g.rate, i));
-      store(g.s, i, s);
-      store(g.a, i, ddq_r - param<B>(g, w.K, i) * s - param<B>(g, w.eta, i) * sat(s / param<B>(g, w.Phi, i)));
-      store(g.v_ref, i, load<B>(dqm, i) - s);
+    if (g.dyn.uniform) {
+      rbf_iitsmc_surface_packed<Tag>(L, g, qm, dqm);
+    } else {
+      const B gain = param<B>(g, w.gain);
+      for (int i = 0; i < n; ++i) {
+        const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
+        const B kp = param<B>(g, w.kp, i), ki = param<B>(g, w.ki, i);
+        const B s = ed + kp * e + ki * (gain * load<B>(g.sig, i));
+        const B ddq_r = load<B>(g.ddq_d, i) - kp * ed - ki * (gain * load<B>(g.rate, i));
+        store(g.s, i, s);
+        store(g.a, i, ddq_r - param<B>(g, w.K, i) * s - param<B>(g, w.eta, i) * sat(s / param<B>(g, w.Phi, i)));
+        store(g.v_ref, i, load<B>(dqm, i) - s);
+      }
     }
     kinematics<Tag>(L, g, qm);
     lane_inverse_dynamics_two_rate_at_kinematics<Tag>(L.nominal, g.dyn, dqm, g.v_ref, g.a);

@@ -15,6 +15,58 @@ inline B param(const GroupView& g, int slot, int i = 0) {
   return load<B>(g.params, slot + i);
 }
 
+// sat(x) = x on [−1, 1], ±1 outside (boundary_layer.hpp); NaN stays NaN.
+template <class B>
+inline B sat(const B& x) {
+  return xsimd::select(x > B(1.0), B(1.0), xsimd::select(x < B(-1.0), B(-1.0), x));
+}
+// φ_δ(x) = |x|^α sat(x/δ) and its slope, from one |x|^α (boundary_layer.hpp, method.md §2.1).
+// p: |x|^α, computed by the caller (one vector call for all joints of a uniform group).
+template <class B>
+inline void phi_delta(const B& x, const B& p, const B& alpha, const B& delta, B& value, B& slope) {
+  const B ax = xsimd::abs(x);
+  const auto zero = ax == B(0.0);
+  value = xsimd::select(zero, B(0.0), p * sat(x / delta));
+  slope = xsimd::select(zero, B(0.0), xsimd::select(ax <= delta, ((B(1.0) + alpha) * p) / delta, (alpha * p) / ax));
+}
+
+// The rbf-iitsmc law's inputs for a uniform group, the joints packed: g.u = φ_δ(e) and
+// g.du = φ_δ'(e) ė (law_tick's per-slot operations, one |e|^α call for all joints).
+template <class Tag>
+void rbf_iitsmc_inputs_packed(const LoopView& L, const GroupView& g, const double* qm, const double* dqm) {
+  using B = Vec<Tag>;
+  const LawLayout& w = L.law;
+  const B alpha = param<B>(g, w.alpha), delta = param<B>(g, w.delta);
+  for_each_pack<B>(w.n, [&](int i0, int c) {
+    const B e = pack_uniform<B>(qm, i0, c) - pack_uniform<B>(g.q_d, i0, c);
+    const B ed = pack_uniform<B>(dqm, i0, c) - pack_uniform<B>(g.dq_d, i0, c);
+    B value, slope;
+    phi_delta(e, xsimd::pow(xsimd::abs(e), alpha), alpha, delta, value, slope);
+    unpack_broadcast(value, g.u, i0, c);
+    unpack_broadcast(slope * ed, g.du, i0, c);
+  });
+}
+
+// The rbf-iitsmc law's surface s, the acceleration a it asks of the model and v_ref = dq − s for a
+// uniform group, the joints packed (law_tick's per-slot operations).
+template <class Tag>
+void rbf_iitsmc_surface_packed(const LoopView& L, const GroupView& g, const double* qm, const double* dqm) {
+  using B = Vec<Tag>;
+  const LawLayout& w = L.law;
+  const B gain = param<B>(g, w.gain);
+  for_each_pack<B>(w.n, [&](int i0, int c) {
+    const B dq = pack_uniform<B>(dqm, i0, c);
+    const B e = pack_uniform<B>(qm, i0, c) - pack_uniform<B>(g.q_d, i0, c), ed = dq - pack_uniform<B>(g.dq_d, i0, c);
+    const B kp = pack_uniform<B>(g.params, w.kp + i0, c), ki = pack_uniform<B>(g.params, w.ki + i0, c);
+    const B s = ed + kp * e + ki * (gain * pack_uniform<B>(g.sig, i0, c));
+    const B ddq_r = pack_uniform<B>(g.ddq_d, i0, c) - kp * ed - ki * (gain * pack_uniform<B>(g.rate, i0, c));
+    unpack_broadcast(s, g.s, i0, c);
+    const B K = pack_uniform<B>(g.params, w.K + i0, c), eta = pack_uniform<B>(g.params, w.eta + i0, c);
+    unpack_broadcast(ddq_r - K * s - eta * sat(s / pack_uniform<B>(g.params, w.Phi + i0, c)), g.a, i0, c);
+    unpack_broadcast(dq - s, g.v_ref, i0, c);
+  });
+}
+
 // Section i's state in vector slot `slot` of the joint-packed layout (below), advanced over one
 // period when `advance` (section_state's update), stored and returned; its input sig is stored
 // as the next period's prev.
