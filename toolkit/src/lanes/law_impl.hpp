@@ -7,9 +7,14 @@
 
 #include "armtune/plants/lanes/simd_math.hpp"
 #include "armtune/toolkit/lanes/loop_views.hpp"
-#include "law_uniform_impl.hpp"
 
 namespace armtune::lanes::detail {
+
+// Slot `slot` + i of the lanes' parameters.
+template <class B>
+inline B param(const GroupView& g, int slot, int i = 0) {
+  return load<B>(g.params, slot + i);
+}
 
 // Writes lane `lane` of v into slot `slot` of p (the other lanes keep their values).
 template <class B>
@@ -17,6 +22,21 @@ inline void store_lane(double* p, int slot, int lane, const B& v) {
   alignas(64) double tmp[B::size];
   v.store_aligned(tmp);
   p[static_cast<long>(slot) * static_cast<long>(B::size) + lane] = tmp[lane];
+}
+
+// sat(x) = x on [−1, 1], ±1 outside (boundary_layer.hpp); NaN stays NaN.
+template <class B>
+inline B sat(const B& x) {
+  return xsimd::select(x > B(1.0), B(1.0), xsimd::select(x < B(-1.0), B(-1.0), x));
+}
+// φ_δ(x) = |x|^α sat(x/δ) and its slope, from one |x|^α (boundary_layer.hpp, method.md §2.1).
+// p: |x|^α, computed by the caller.
+template <class B>
+inline void phi_delta(const B& x, const B& p, const B& alpha, const B& delta, B& value, B& slope) {
+  const B ax = xsimd::abs(x);
+  const auto zero = ax == B(0.0);
+  value = xsimd::select(zero, B(0.0), p * sat(x / delta));
+  slope = xsimd::select(zero, B(0.0), xsimd::select(ax <= delta, ((B(1.0) + alpha) * p) / delta, (alpha * p) / ax));
 }
 
 template <class B>
@@ -117,10 +137,26 @@ void setup_rbf(const LoopView& L, const GroupView& g, int lane) {
   }
 }
 
+// The laws' per-joint states with several items per joint (the cascade's sections, the RBF
+// network's nodes): item i of joint j in vector slot i C + c, with C = state_columns and
+// c = state_column(j). Per slot, C = n and c = j; a uniform group (its joints packed,
+// for_each_slot) holds them joint-packed: C = P vectors per n joints and c = j / V, the vector
+// holding joints j … j + V − 1. lane_restart's zeros read the same in either layout, and a group
+// is uniform from its lanes' start to their end.
+template <class Tag>
+inline int state_columns(const GroupView& g, int n) {
+  constexpr int V = static_cast<int>(Vec<Tag>::size);
+  return g.dyn.uniform ? (n + V - 1) / V : n;
+}
+template <class Tag>
+inline int state_column(const GroupView& g, int j) {
+  return g.dyn.uniform ? j / static_cast<int>(Vec<Tag>::size) : j;
+}
+
 // The fractional cascade's step (SectionCascadeIntegral::step): u, du -> value y (g.sig · gain)
 // and derivative yd (g.rate · gain). A lane at its first tick (t = 0) does not advance.
-// Section i's state x for channel slot `slot` over one period (x ← e^{−pT} x + g0 u_prev + g1 u
-// where `advance`, else kept), stored and returned; u: the section's input now.
+// Section i's state x in slot `slot` (state_columns) over one period (x ← e^{−pT} x + g0 u_prev + g1 u where
+// `advance`, else kept), stored and returned; u: the section's input now.
 template <class Tag>
 inline Vec<Tag> section_state(const LawLayout& w, const GroupView& g, int i, int slot, const Vec<Tag>& u,
                               const typename Vec<Tag>::batch_bool_type& advance) {
@@ -139,25 +175,23 @@ void fractional_step(const LoopView& L, const GroupView& g, const typename Vec<T
   using B = Vec<Tag>;
   const LawLayout& w = L.law;
   const int n = w.n;
-  if (g.dyn.uniform) {
-    fractional_step_packed<Tag>(L, g, xsimd::any(advance));  // every lane alike
-    return;
-  }
-  // Joint by joint, so that the signal and its rate stay in registers along the cascade (the
-  // joints are independent; each section's update is the scalar one).
-  for (int j = 0; j < n; ++j) {
-    B sig = load<B>(g.u, j), rate = load<B>(g.du, j);
+  // Joint by joint (or pack by pack), so that the signal and its rate stay in registers along the
+  // cascade (the joints are independent; each section's update is the scalar one).
+  const int columns = state_columns<Tag>(g, n);
+  for_each_slot<B>(g.dyn.uniform, n, [&](int j, auto get, auto put) {
+    B sig = get(g.u, j), rate = get(g.du, j);
+    const int column = state_column<Tag>(g, j);
     for (int i = 0; i < w.sections; ++i) {
       const B c = param<B>(g, w.sec_c, i), d = param<B>(g, w.sec_d, i);
-      const int slot = i * n + j;
+      const int slot = i * columns + column;
       const B x = section_state<Tag>(w, g, i, slot, sig, advance);
       store(g.prev, slot, sig);
       rate = c * (sig - param<B>(g, w.sec_pole, i) * x) + d * rate;
       sig = c * x + d * sig;
     }
-    store(g.sig, j, sig);
-    store(g.rate, j, rate);
-  }
+    put(sig, g.sig, j);
+    put(rate, g.rate, j);
+  });
 }
 
 // method.md §2.2.6, FractionalIntegral::start_with_history: before a lane's first real sample
@@ -169,48 +203,52 @@ void fractional_history(const LoopView& L, const GroupView& g, const typename Ve
   using B = Vec<Tag>;
   const LawLayout& w = L.law;
   const int n = w.n;
-  for (int j = 0; j < n; ++j) {
-    const B u0 = load<B>(g.u, j);
+  const int columns = state_columns<Tag>(g, n);
+  for_each_slot<B>(g.dyn.uniform, n, [&](int j, auto get, auto) {
+    const B u0 = get(g.u, j);
+    const int column = state_column<Tag>(g, j);
     for (long h = 0; h < w.history; ++h) {
       const auto advance = fresh && (B(static_cast<double>(h)) > B(0.0));
       B sig = u0;
       for (int i = 0; i < w.sections; ++i) {
-        const int slot = i * n + j;
+        const int slot = i * columns + column;
         const B x = section_state<Tag>(w, g, i, slot, sig, advance);
         store(g.prev, slot, xsimd::select(fresh, sig, load<B>(g.prev, slot)));
         sig = param<B>(g, w.sec_c, i) * x + param<B>(g, w.sec_d, i) * sig;
       }
     }
-  }
+  });
 }
 
 // τ_nn = Ŵᵀh(s) with the weights at the start of the period, then the weight law over it
-// (RbfNetwork::evaluate_and_adapt); subtracts τ_nn from g.tau_cmd.
+// (RbfNetwork::evaluate_and_adapt); subtracts τ_nn from g.tau_cmd. Node i's weight of joint j is
+// item i of joint j (state_columns); a uniform group runs the Gaussians with the nodes packed and
+// the weight law with the joints packed.
 template <class Tag>
 void rbf_step(const LoopView& L, const GroupView& g) {
   using B = Vec<Tag>;
   const LawLayout& w = L.law;
   const int n = w.n, m = w.nodes;
-  if (g.dyn.uniform) {
-    rbf_step_packed<Tag>(L, g);
-    return;
-  }
-  for (int i = 0; i < m; ++i) {
+  for_each_slot<B>(g.dyn.uniform, m, [&](int i, auto get, auto put) {
     B d2(0.0);
     for (int k = 0; k < n; ++k) {
-      const B diff = param<B>(g, w.centres, i * n + k) - load<B>(g.s, k);
+      const B diff = get(g.params, w.centres + i * n + k, n) - load<B>(g.s, k);
       d2 = d2 + diff * diff;
     }
-    store(g.hidden, i, xsimd::exp(-d2 * param<B>(g, w.inv_two_b2, i)));
-  }
-  for (int j = 0; j < n; ++j) {
+    put(xsimd::exp(-d2 * get(g.params, w.inv_two_b2 + i)), g.hidden, i);
+  });
+  const int columns = state_columns<Tag>(g, n);
+  for_each_slot<B>(g.dyn.uniform, n, [&](int j, auto get, auto put) {
+    const int column = state_column<Tag>(g, j);
     B y(0.0);
-    for (int i = 0; i < m; ++i) y = y + load<B>(g.weights, j * m + i) * load<B>(g.hidden, i);
-    store(g.tau_cmd, j, load<B>(g.tau_cmd, j) - y);
-    const B decay = param<B>(g, w.rbf_decay, j), push = param<B>(g, w.rbf_drive, j) * load<B>(g.s, j);
-    for (int i = 0; i < m; ++i)
-      store(g.weights, j * m + i, decay * load<B>(g.weights, j * m + i) + push * load<B>(g.hidden, i));
-  }
+    for (int i = 0; i < m; ++i) y = y + load<B>(g.weights, i * columns + column) * load<B>(g.hidden, i);
+    put(get(g.tau_cmd, j) - y, g.tau_cmd, j);
+    const B decay = get(g.params, w.rbf_decay + j), push = get(g.params, w.rbf_drive + j) * get(g.s, j);
+    for (int i = 0; i < m; ++i) {
+      const int slot = i * columns + column;
+      store(g.weights, slot, decay * load<B>(g.weights, slot) + push * load<B>(g.hidden, i));
+    }
+  });
 }
 
 // The law's kinematics at qm into g.dyn; with L.share_kinematics also the plant's into g.plant.dyn
@@ -259,39 +297,26 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
     lane_inverse_dynamics_two_rate_at_kinematics<Tag>(L.nominal, g.dyn, dqm, g.v_ref, g.a);
   } else {
     const B alpha = param<B>(g, w.alpha), delta = param<B>(g, w.delta);
-    if (g.dyn.uniform) {
-      rbf_iitsmc_inputs_packed<Tag>(L, g, qm, dqm);
-    } else {
-      for (int i = 0; i < n; ++i) store(g.u, i, xsimd::pow(xsimd::abs(load<B>(qm, i) - load<B>(g.q_d, i)), alpha));
-      for (int i = 0; i < n; ++i) {
-        const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
-        B value, slope;
-        phi_delta(e, load<B>(g.u, i), alpha, delta, value, slope);
-        store(g.u, i, value);
-        store(g.du, i, slope * ed);
-      }
-    }
-    if (w.history > 0 && !xsimd::all(started)) {
-      if (g.dyn.uniform)
-        fractional_history_packed<Tag>(L, g);  // every lane at its first tick
-      else
-        fractional_history<Tag>(L, g, !started);
-    }
+    // φ_δ(e) and its slope times ė (one |e|^α call per joint, or per pack of a uniform group's joints)
+    for_each_slot<B>(g.dyn.uniform, n, [&](int i, auto get, auto put) {
+      const B e = get(qm, i) - get(g.q_d, i), ed = get(dqm, i) - get(g.dq_d, i);
+      B value, slope;
+      phi_delta(e, xsimd::pow(xsimd::abs(e), alpha), alpha, delta, value, slope);
+      put(value, g.u, i);
+      put(slope * ed, g.du, i);
+    });
+    if (w.history > 0 && !xsimd::all(started)) fractional_history<Tag>(L, g, !started);
     fractional_step<Tag>(L, g, w.history > 0 ? (started || !started) : started);
-    if (g.dyn.uniform) {
-      rbf_iitsmc_surface_packed<Tag>(L, g, qm, dqm);
-    } else {
-      const B gain = param<B>(g, w.gain);
-      for (int i = 0; i < n; ++i) {
-        const B e = load<B>(qm, i) - load<B>(g.q_d, i), ed = load<B>(dqm, i) - load<B>(g.dq_d, i);
-        const B kp = param<B>(g, w.kp, i), ki = param<B>(g, w.ki, i);
-        const B s = ed + kp * e + ki * (gain * load<B>(g.sig, i));
-        const B ddq_r = load<B>(g.ddq_d, i) - kp * ed - ki * (gain * load<B>(g.rate, i));
-        store(g.s, i, s);
-        store(g.a, i, ddq_r - param<B>(g, w.K, i) * s - param<B>(g, w.eta, i) * sat(s / param<B>(g, w.Phi, i)));
-        store(g.v_ref, i, load<B>(dqm, i) - s);
-      }
-    }
+    const B gain = param<B>(g, w.gain);
+    for_each_slot<B>(g.dyn.uniform, n, [&](int i, auto get, auto put) {
+      const B e = get(qm, i) - get(g.q_d, i), ed = get(dqm, i) - get(g.dq_d, i);
+      const B kp = get(g.params, w.kp + i), ki = get(g.params, w.ki + i);
+      const B s = ed + kp * e + ki * (gain * get(g.sig, i));
+      const B ddq_r = get(g.ddq_d, i) - kp * ed - ki * (gain * get(g.rate, i));
+      put(s, g.s, i);
+      put(ddq_r - get(g.params, w.K + i) * s - get(g.params, w.eta + i) * sat(s / get(g.params, w.Phi + i)), g.a, i);
+      put(get(dqm, i) - s, g.v_ref, i);
+    });
     kinematics<Tag>(L, g, qm);
     lane_inverse_dynamics_two_rate_at_kinematics<Tag>(L.nominal, g.dyn, dqm, g.v_ref, g.a);
   }

@@ -127,6 +127,26 @@ inline void unpack_broadcast(const B& v, double* p, int first, int count, int st
       },
       std::make_index_sequence<V>{});
 }
+// f(i, get, put) over a run of n per-joint (or per-node) slots: get(p, slot[, stride]) reads slot
+// `slot` of lane array p and put(v, p, slot) writes it. A uniform group runs f once per pack of
+// slots, i the pack's first, get reading slots slot, slot + stride, … (pack_uniform, then
+// unpack_broadcast); any other once per slot (load, store). One body for both, the same
+// operations on the same values, so the same bits.
+template <class B, class F>
+inline void for_each_slot(bool uniform, int n, F&& f) {
+  if (uniform) {
+    for_each_pack<B>(n, [&](int first, int count) {
+      f(
+          first, [count](const double* p, int slot, int stride = 1) { return pack_uniform<B>(p, slot, count, stride); },
+          [count](const B& v, double* p, int slot) { unpack_broadcast(v, p, slot, count); });
+    });
+  } else {
+    for (int i = 0; i < n; ++i)
+      f(
+          i, [](const double* p, int slot, int = 1) { return load<B>(p, slot); },
+          [](const B& v, double* p, int slot) { store(p, slot, v); });
+  }
+}
 // Entries first … first + count − 1 of a plain (lane-invariant) array as one vector, padded with
 // the first: the packed counterpart of B(a[i]) per slot.
 template <class B>
