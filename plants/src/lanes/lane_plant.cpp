@@ -88,7 +88,9 @@ LanePlantModel::LanePlantModel(const ArmModel& true_model, const PlantLoads& loa
     if (stribeck_) {
       require(f.static_.size() == n, "friction static_ needs n entries");
       require(f.stribeck_velocity > 0.0, "friction stribeck_velocity must be > 0");
-      static_ = copy_vector(f.static_);
+      // Fs − Fc, the Stribeck bump's height, once (loads.cpp takes the same difference per call)
+      stribeck_gap_ = copy_vector(f.static_);
+      for (std::size_t i = 0; i < stribeck_gap_.size(); ++i) stribeck_gap_[i] -= coulomb_[i];
     }
   }
   const Disturbance& d = loads.disturbance;
@@ -116,7 +118,7 @@ LanePlantView LanePlantModel::view() const {
   v.stribeck = stribeck_;
   v.coulomb = coulomb_.data();
   v.viscous = viscous_.data();
-  v.static_ = static_.data();
+  v.stribeck_gap = stribeck_gap_.data();
   v.smoothing = smoothing_;
   v.stribeck_velocity = stribeck_velocity_;
   v.disturbance = !amplitude_.empty();
@@ -139,7 +141,7 @@ LanePlantView LanePlantModel::view() const {
 
 LanePlantWork::LanePlantWork(int n, int width) : dynamics_(n, width) {
   const std::size_t un = static_cast<std::size_t>(n);
-  buffer_ = LaneBuffer(12 * un + 1, width);
+  buffer_ = LaneBuffer(12 * un, width);
   view_.dyn = dynamics_.view();
   std::size_t s = 0;
   const auto take = [&](std::size_t slots) {
@@ -152,7 +154,6 @@ LanePlantWork::LanePlantWork(int n, int width) : dynamics_(n, width) {
   view_.dq_stage = take(un);
   for (int i = 0; i < 4; ++i) view_.kq[i] = take(un);
   for (int i = 0; i < 4; ++i) view_.kv[i] = take(un);
-  view_.time = take(1);
   view_.waves = take(un);
 }
 

@@ -9,75 +9,34 @@ namespace armtune::lanes {
 
 namespace detail {
 
-// loads.cpp's external_torque, per lane: out_i = 0 + F_i(dq_i) + A_i sin(ω_i t + φ_i) + Σ active
-// impacts, in that order.
-template <class Tag>
-void external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out, double* scratch) {
+// loads.cpp's external_torque at the lanes' times t: τ_ext,i = 0 + F_i(dq_i) + A_i sin(ω_i t + φ_i)
+// + Σ active impacts, in that order, handed to out(io, i, τ_ext) joint by joint, or pack by pack of
+// a uniform group's joints (for_each_slot). waves: the disturbance's sines (n slots of scratch).
+template <class Tag, class Out>
+void external_torque(const LanePlantView& p, bool uniform, const Vec<Tag>& t, const double* dq, double* waves,
+                     Out&& out) {
   using B = Vec<Tag>;
-  const B t = load<B>(t_lanes, 0);
   if (p.disturbance)
-    for (int k = 0; k < p.waves; ++k) store(scratch, k, sin_lanes(B(p.wave_omega[k]) * t + B(p.wave_phase[k])));
-  for (int i = 0; i < p.arm.n; ++i) {
+    for (int k = 0; k < p.waves; ++k) store(waves, k, sin_lanes(B(p.wave_omega[k]) * t + B(p.wave_phase[k])));
+  for_each_slot<B>(uniform, p.arm.n, [&](int i, const auto& io) {
     B o(0.0);
     if (p.friction) {
-      const B v = load<B>(dq, i);
+      const B v = io.get(dq, i);
       const B smooth_sign = xsimd::tanh(v / B(p.smoothing));
-      B fi = B(p.coulomb[i]) * smooth_sign + B(p.viscous[i]) * v;
+      B fi = io.value(p.coulomb, i) * smooth_sign + io.value(p.viscous, i) * v;
       if (p.stribeck) {
         const B u = v / B(p.stribeck_velocity);
-        fi = fi + B(p.static_[i] - p.coulomb[i]) * xsimd::exp(-u * u) * smooth_sign;
+        fi = fi + io.value(p.stribeck_gap, i) * xsimd::exp(-u * u) * smooth_sign;
       }
       o = o + fi;
     }
-    if (p.disturbance) o = o + B(p.amplitude[i]) * load<B>(scratch, p.wave_of[i]);
+    if (p.disturbance) o = o + io.value(p.amplitude, i) * io.at(waves, p.wave_of, i);
     for (int j = 0; j < p.impacts; ++j) {
-      const B start(p.impact_time[j]);
-      auto active = t >= start;
+      auto active = t >= B(p.impact_time[j]);
       if (p.impact_duration[j] != 0.0) active = active && t < B(p.impact_time[j] + p.impact_duration[j]);
-      o = o + xsimd::select(active, B(p.impact_amplitude[j * p.arm.n + i]), B(0.0));
+      o = o + xsimd::select(active, io.value(p.impact_amplitude + j * p.arm.n, i), B(0.0));
     }
-    store(out, i, o);
-  }
-}
-
-// Uniform vectors: tau − external_torque for all joints packed (pack_uniform), external_torque's
-// operations in its order, each element-wise -> w.tau_net (every lane).
-template <class Tag>
-void net_torque_packed(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag>& t, const double* dq,
-                       const double* tau) {
-  using B = Vec<Tag>;
-  constexpr int V = static_cast<int>(B::size);
-  if (p.disturbance)
-    for (int k = 0; k < p.waves; ++k) store(w.waves, k, sin_lanes(B(p.wave_omega[k]) * t + B(p.wave_phase[k])));
-  alignas(64) double t0[V];
-  t.store_aligned(t0);  // every lane's time is the same
-  for_each_pack<B>(p.arm.n, [&](int k0, int m) {
-    alignas(64) double r[V];
-    B o(0.0);
-    if (p.friction) {
-      const B v = pack_uniform<B>(dq, k0, m);
-      const B smooth_sign = xsimd::tanh(v / B(p.smoothing));
-      B fi = pack_values<B>(p.coulomb, k0, m) * smooth_sign + pack_values<B>(p.viscous, k0, m) * v;
-      if (p.stribeck) {
-        const B u = v / B(p.stribeck_velocity);
-        for (int j = 0; j < V; ++j) {
-          const int i = k0 + (j < m ? j : 0);
-          r[j] = p.static_[i] - p.coulomb[i];
-        }
-        fi = fi + B::load_aligned(r) * xsimd::exp(-u * u) * smooth_sign;
-      }
-      o = o + fi;
-    }
-    if (p.disturbance) {
-      for (int j = 0; j < V; ++j) r[j] = w.waves[static_cast<long>(p.wave_of[k0 + (j < m ? j : 0)]) * V];
-      o = o + pack_values<B>(p.amplitude, k0, m) * B::load_aligned(r);
-    }
-    for (int j = 0; j < p.impacts; ++j) {
-      bool active = t0[0] >= p.impact_time[j];
-      if (p.impact_duration[j] != 0.0) active = active && t0[0] < p.impact_time[j] + p.impact_duration[j];
-      o = o + (active ? pack_values<B>(p.impact_amplitude + j * p.arm.n, k0, m) : B(0.0));
-    }
-    unpack_broadcast(pack_uniform<B>(tau, k0, m) - o, w.tau_net, k0, m);
+    out(io, i, o);
   });
 }
 
@@ -86,7 +45,9 @@ void net_torque_packed(const LanePlantView& p, const LanePlantWorkView& w, const
 template <class Tag>
 void lane_external_torque(const LanePlantView& p, const double* t_lanes, const double* dq, double* out,
                           double* scratch) {
-  detail::external_torque<Tag>(p, t_lanes, dq, out, scratch);
+  using B = Vec<Tag>;
+  detail::external_torque<Tag>(p, false, load<B>(t_lanes, 0), dq, scratch,
+                               [&](const auto& io, int i, const B& o) { io.put(o, out, i); });
 }
 
 namespace detail {
@@ -97,13 +58,8 @@ template <class Tag>
 void plant_acceleration(const LanePlantView& p, const LanePlantWorkView& w, const Vec<Tag>& t, const double* q,
                         const double* dq, const double* tau, double* kv, bool at_kinematics = false) {
   using B = Vec<Tag>;
-  if (w.dyn.uniform) {
-    net_torque_packed<Tag>(p, w, t, dq, tau);
-  } else {
-    store(w.time, 0, t);
-    external_torque<Tag>(p, w.time, dq, w.tau_net, w.waves);
-    for (int i = 0; i < p.arm.n; ++i) store(w.tau_net, i, load<B>(tau, i) - load<B>(w.tau_net, i));
-  }
+  external_torque<Tag>(p, w.dyn.uniform, t, dq, w.waves,
+                       [&](const auto& io, int i, const B& o) { io.put(io.get(tau, i) - o, w.tau_net, i); });
   lane_forward_dynamics<Tag>(p.arm, w.dyn, at_kinematics ? nullptr : q, dq, w.tau_net);
   for (int i = 0; i < p.arm.n; ++i) store(kv, i, load<B>(w.dyn.ddq, i));
 }

@@ -178,8 +178,8 @@ void fractional_step(const LoopView& L, const GroupView& g, const typename Vec<T
   // Joint by joint (or pack by pack), so that the signal and its rate stay in registers along the
   // cascade (the joints are independent; each section's update is the scalar one).
   const int columns = state_columns<Tag>(g, n);
-  for_each_slot<B>(g.dyn.uniform, n, [&](int j, auto get, auto put) {
-    B sig = get(g.u, j), rate = get(g.du, j);
+  for_each_slot<B>(g.dyn.uniform, n, [&](int j, const auto& io) {
+    B sig = io.get(g.u, j), rate = io.get(g.du, j);
     const int column = state_column<Tag>(g, j);
     for (int i = 0; i < w.sections; ++i) {
       const B c = param<B>(g, w.sec_c, i), d = param<B>(g, w.sec_d, i);
@@ -189,8 +189,8 @@ void fractional_step(const LoopView& L, const GroupView& g, const typename Vec<T
       rate = c * (sig - param<B>(g, w.sec_pole, i) * x) + d * rate;
       sig = c * x + d * sig;
     }
-    put(sig, g.sig, j);
-    put(rate, g.rate, j);
+    io.put(sig, g.sig, j);
+    io.put(rate, g.rate, j);
   });
 }
 
@@ -204,8 +204,8 @@ void fractional_history(const LoopView& L, const GroupView& g, const typename Ve
   const LawLayout& w = L.law;
   const int n = w.n;
   const int columns = state_columns<Tag>(g, n);
-  for_each_slot<B>(g.dyn.uniform, n, [&](int j, auto get, auto) {
-    const B u0 = get(g.u, j);
+  for_each_slot<B>(g.dyn.uniform, n, [&](int j, const auto& io) {
+    const B u0 = io.get(g.u, j);
     const int column = state_column<Tag>(g, j);
     for (long h = 0; h < w.history; ++h) {
       const auto advance = fresh && (B(static_cast<double>(h)) > B(0.0));
@@ -229,21 +229,21 @@ void rbf_step(const LoopView& L, const GroupView& g) {
   using B = Vec<Tag>;
   const LawLayout& w = L.law;
   const int n = w.n, m = w.nodes;
-  for_each_slot<B>(g.dyn.uniform, m, [&](int i, auto get, auto put) {
+  for_each_slot<B>(g.dyn.uniform, m, [&](int i, const auto& io) {
     B d2(0.0);
     for (int k = 0; k < n; ++k) {
-      const B diff = get(g.params, w.centres + i * n + k, n) - load<B>(g.s, k);
+      const B diff = io.get(g.params, w.centres + i * n + k, n) - load<B>(g.s, k);
       d2 = d2 + diff * diff;
     }
-    put(xsimd::exp(-d2 * get(g.params, w.inv_two_b2 + i)), g.hidden, i);
+    io.put(xsimd::exp(-d2 * io.get(g.params, w.inv_two_b2 + i)), g.hidden, i);
   });
   const int columns = state_columns<Tag>(g, n);
-  for_each_slot<B>(g.dyn.uniform, n, [&](int j, auto get, auto put) {
+  for_each_slot<B>(g.dyn.uniform, n, [&](int j, const auto& io) {
     const int column = state_column<Tag>(g, j);
     B y(0.0);
     for (int i = 0; i < m; ++i) y = y + load<B>(g.weights, i * columns + column) * load<B>(g.hidden, i);
-    put(get(g.tau_cmd, j) - y, g.tau_cmd, j);
-    const B decay = get(g.params, w.rbf_decay + j), push = get(g.params, w.rbf_drive + j) * get(g.s, j);
+    io.put(io.get(g.tau_cmd, j) - y, g.tau_cmd, j);
+    const B decay = io.get(g.params, w.rbf_decay + j), push = io.get(g.params, w.rbf_drive + j) * io.get(g.s, j);
     for (int i = 0; i < m; ++i) {
       const int slot = i * columns + column;
       store(g.weights, slot, decay * load<B>(g.weights, slot) + push * load<B>(g.hidden, i));
@@ -298,24 +298,25 @@ void law_tick(const LoopView& L, const GroupView& g, const double* qm, const dou
   } else {
     const B alpha = param<B>(g, w.alpha), delta = param<B>(g, w.delta);
     // φ_δ(e) and its slope times ė (one |e|^α call per joint, or per pack of a uniform group's joints)
-    for_each_slot<B>(g.dyn.uniform, n, [&](int i, auto get, auto put) {
-      const B e = get(qm, i) - get(g.q_d, i), ed = get(dqm, i) - get(g.dq_d, i);
+    for_each_slot<B>(g.dyn.uniform, n, [&](int i, const auto& io) {
+      const B e = io.get(qm, i) - io.get(g.q_d, i), ed = io.get(dqm, i) - io.get(g.dq_d, i);
       B value, slope;
       phi_delta(e, xsimd::pow(xsimd::abs(e), alpha), alpha, delta, value, slope);
-      put(value, g.u, i);
-      put(slope * ed, g.du, i);
+      io.put(value, g.u, i);
+      io.put(slope * ed, g.du, i);
     });
     if (w.history > 0 && !xsimd::all(started)) fractional_history<Tag>(L, g, !started);
     fractional_step<Tag>(L, g, w.history > 0 ? (started || !started) : started);
     const B gain = param<B>(g, w.gain);
-    for_each_slot<B>(g.dyn.uniform, n, [&](int i, auto get, auto put) {
-      const B e = get(qm, i) - get(g.q_d, i), ed = get(dqm, i) - get(g.dq_d, i);
-      const B kp = get(g.params, w.kp + i), ki = get(g.params, w.ki + i);
-      const B s = ed + kp * e + ki * (gain * get(g.sig, i));
-      const B ddq_r = get(g.ddq_d, i) - kp * ed - ki * (gain * get(g.rate, i));
-      put(s, g.s, i);
-      put(ddq_r - get(g.params, w.K + i) * s - get(g.params, w.eta + i) * sat(s / get(g.params, w.Phi + i)), g.a, i);
-      put(get(dqm, i) - s, g.v_ref, i);
+    for_each_slot<B>(g.dyn.uniform, n, [&](int i, const auto& io) {
+      const B e = io.get(qm, i) - io.get(g.q_d, i), ed = io.get(dqm, i) - io.get(g.dq_d, i);
+      const B kp = io.get(g.params, w.kp + i), ki = io.get(g.params, w.ki + i);
+      const B s = ed + kp * e + ki * (gain * io.get(g.sig, i));
+      const B ddq_r = io.get(g.ddq_d, i) - kp * ed - ki * (gain * io.get(g.rate, i));
+      io.put(s, g.s, i);
+      io.put(ddq_r - io.get(g.params, w.K + i) * s - io.get(g.params, w.eta + i) * sat(s / io.get(g.params, w.Phi + i)),
+             g.a, i);
+      io.put(io.get(dqm, i) - s, g.v_ref, i);
     });
     kinematics<Tag>(L, g, qm);
     lane_inverse_dynamics_two_rate_at_kinematics<Tag>(L.nominal, g.dyn, dqm, g.v_ref, g.a);

@@ -27,7 +27,7 @@ class LanePlantModel {
  private:
   LaneArm arm_;
   bool friction_, stribeck_, rk4_;
-  std::vector<double> coulomb_, viscous_, static_, amplitude_, omega_, phase_, wave_omega_, wave_phase_;
+  std::vector<double> coulomb_, viscous_, stribeck_gap_, amplitude_, omega_, phase_, wave_omega_, wave_phase_;
   std::vector<int> wave_of_;
   double smoothing_, stribeck_velocity_;
   std::vector<double> impact_time_, impact_duration_, impact_amplitude_;

@@ -66,7 +66,7 @@ struct LanePlantView {
   bool friction = false, stribeck = false;
   const double* coulomb = nullptr;                  // n, N·m
   const double* viscous = nullptr;                  // n, N·m·s/rad
-  const double* static_ = nullptr;                  // n, N·m
+  const double* stribeck_gap = nullptr;             // n: Fs − Fc, N·m
   double smoothing = 0.0, stribeck_velocity = 0.0;  // rad/s
   // tau_d(t) = A sin(ω t + φ) + active impacts
   bool disturbance = false;
@@ -94,7 +94,6 @@ struct LanePlantWorkView {
   double* dq_stage = nullptr;                            // n
   double* kq[4] = {nullptr, nullptr, nullptr, nullptr};  // n each
   double* kv[4] = {nullptr, nullptr, nullptr, nullptr};  // n each
-  double* time = nullptr;                                // 1 slot: stage time per lane
   double* waves = nullptr;                               // n slots: the disturbance's sines
 };
 

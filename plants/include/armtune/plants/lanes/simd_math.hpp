@@ -102,19 +102,25 @@ inline void each_element(F&& f, std::index_sequence<Js...>) {
   (f(std::integral_constant<std::size_t, Js>{}), ...);
 }
 }  // namespace pack_detail
-template <class B>
-inline B pack_uniform(const double* p, int first, int count, int stride = 1) {
+// Element j from slot slot_of(j) (j < count; the others keep slot_of(0)'s). Always inlined: it
+// is a few blends on the critical path, and GCC 12 otherwise calls it out of line (+7 % simulate).
+template <class B, class SlotOf>
+__attribute__((always_inline)) inline B pack_uniform_slots(const double* p, int count, SlotOf&& slot_of) {
   constexpr std::size_t V = B::size;
-  B v = load<B>(p, first);
+  B v = load<B>(p, slot_of(0));
   pack_detail::each_element(
       [&](auto J) {
         if constexpr (J.value > 0)
           if (static_cast<int>(J.value) < count)
-            v = pack_detail::blend_element<B, J.value>(v, load<B>(p, first + static_cast<int>(J.value) * stride),
+            v = pack_detail::blend_element<B, J.value>(v, load<B>(p, slot_of(static_cast<int>(J.value))),
                                                        std::make_index_sequence<V>{});
       },
       std::make_index_sequence<V>{});
   return v;
+}
+template <class B>
+inline B pack_uniform(const double* p, int first, int count, int stride = 1) {
+  return pack_uniform_slots<B>(p, count, [&](int j) { return first + j * stride; });
 }
 template <class B>
 inline void unpack_broadcast(const B& v, double* p, int first, int count, int stride = 1) {
@@ -127,26 +133,6 @@ inline void unpack_broadcast(const B& v, double* p, int first, int count, int st
       },
       std::make_index_sequence<V>{});
 }
-// f(i, get, put) over a run of n per-joint (or per-node) slots: get(p, slot[, stride]) reads slot
-// `slot` of lane array p and put(v, p, slot) writes it. A uniform group runs f once per pack of
-// slots, i the pack's first, get reading slots slot, slot + stride, … (pack_uniform, then
-// unpack_broadcast); any other once per slot (load, store). One body for both, the same
-// operations on the same values, so the same bits.
-template <class B, class F>
-inline void for_each_slot(bool uniform, int n, F&& f) {
-  if (uniform) {
-    for_each_pack<B>(n, [&](int first, int count) {
-      f(
-          first, [count](const double* p, int slot, int stride = 1) { return pack_uniform<B>(p, slot, count, stride); },
-          [count](const B& v, double* p, int slot) { unpack_broadcast(v, p, slot, count); });
-    });
-  } else {
-    for (int i = 0; i < n; ++i)
-      f(
-          i, [](const double* p, int slot, int = 1) { return load<B>(p, slot); },
-          [](const B& v, double* p, int slot) { store(p, slot, v); });
-  }
-}
 // Entries first … first + count − 1 of a plain (lane-invariant) array as one vector, padded with
 // the first: the packed counterpart of B(a[i]) per slot.
 template <class B>
@@ -155,6 +141,40 @@ inline B pack_values(const double* a, int first, int count) {
   alignas(64) double r[V];
   for (int j = 0; j < V; ++j) r[j] = a[first + (j < count ? j : 0)];
   return B::load_aligned(r);
+}
+
+// What for_each_slot hands its body for slot i: get(p, slot[, stride]) reads lane array p at
+// slot `slot`, put(v, p, slot) writes it, value(a, i) is entry i of a plain (lane-invariant)
+// array, at(p, slot_of, i) reads p at slot slot_of[i]. SlotAccess works on one slot, PackAccess on
+// the `count` slots i, i + 1, … of a uniform group at once (element j of each value for slot i + j,
+// resp. i + j·stride).
+template <class B>
+struct SlotAccess {
+  B get(const double* p, int slot, int = 1) const { return load<B>(p, slot); }
+  void put(const B& v, double* p, int slot) const { store(p, slot, v); }
+  B value(const double* a, int i) const { return B(a[i]); }
+  B at(const double* p, const int* slot_of, int i) const { return load<B>(p, slot_of[i]); }
+};
+template <class B>
+struct PackAccess {
+  int count;
+  B get(const double* p, int slot, int stride = 1) const { return pack_uniform<B>(p, slot, count, stride); }
+  void put(const B& v, double* p, int slot) const { unpack_broadcast(v, p, slot, count); }
+  B value(const double* a, int i) const { return pack_values<B>(a, i, count); }
+  B at(const double* p, const int* slot_of, int i) const {
+    return pack_uniform_slots<B>(p, count, [&](int j) { return slot_of[i + j]; });
+  }
+};
+
+// f(i, io) over a run of n per-joint (or per-node) slots. A uniform group runs f once per pack of
+// slots, i the pack's first, io a PackAccess; any other once per slot, io a SlotAccess. One body
+// for both, the same operations on the same values, so the same bits.
+template <class B, class F>
+inline void for_each_slot(bool uniform, int n, F&& f) {
+  if (uniform)
+    for_each_pack<B>(n, [&](int first, int count) { f(first, PackAccess<B>{count}); });
+  else
+    for (int i = 0; i < n; ++i) f(i, SlotAccess<B>{});
 }
 
 // std::max / std::min semantics per lane ((a < b) ? b : a): a NaN first argument stays.
