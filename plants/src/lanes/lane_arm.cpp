@@ -126,10 +126,6 @@ LaneArm lane_arm(const ArmModel& model) {
   return a;
 }
 
-}  // namespace armtune::lanes
-
-namespace armtune::lanes {
-
 bool same_geometry(const LaneArmView& a, const LaneArmView& b) {
   if (a.n != b.n) return false;
   const auto same = [](const double* x, const double* y, int count) {
