@@ -208,10 +208,57 @@ void composite_rigid_body(const LaneArmView& arm, const DynamicsView& w) {
   }
 }
 
+// ldlt_solve for a length known at compile time: L, D and the right-hand side stay in registers
+// (the loops unroll completely). The same operations in the same order as the loop below, so the
+// same bits; what goes is the memory round trip of every factor entry on the solve's chain of
+// dependent divisions, which a single recorded run waits on (docs/lanes.md "One run").
+template <class Tag, int N>
+void ldlt_solve_registers(const DynamicsView& w, double* x) {
+  using B = Vec<Tag>;
+  B L[N][N];  // L[i][k], i > k; L[j][j] = D_jj
+  B inv[N];   // 1 / D_jj
+#pragma GCC unroll 16
+  for (int j = 0; j < N; ++j) {
+    B pivot = load<B>(w.M, j + j * N);
+#pragma GCC unroll 16
+    for (int k = 0; k < j; ++k) pivot = pivot - L[j][k] * L[j][k] * L[k][k];
+    inv[j] = B(1.0) / pivot;
+    L[j][j] = pivot;
+#pragma GCC unroll 16
+    for (int i = j + 1; i < N; ++i) {
+      B a = load<B>(w.M, i + j * N);
+#pragma GCC unroll 16
+      for (int k = 0; k < j; ++k) a = a - L[i][k] * (L[j][k] * L[k][k]);
+      L[i][j] = a * inv[j];
+    }
+  }
+  B y[N];
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) {
+    B a = load<B>(x, i);
+#pragma GCC unroll 16
+    for (int k = 0; k < i; ++k) a = a - L[i][k] * y[k];
+    y[i] = a;
+  }
+#pragma GCC unroll 16
+  for (int i = N - 1; i >= 0; --i) {
+    B a = y[i] * inv[i];
+#pragma GCC unroll 16
+    for (int k = i + 1; k < N; ++k) a = a - L[k][i] * y[k];
+    y[i] = a;
+  }
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) store(x, i, y[i]);
+}
+
 // M x = b by M = L D Lᵀ in place of x (dynamics.cpp's ldlt_solve, one division per column).
 template <class Tag, int N>
 void ldlt_solve(const DynamicsView& w, double* x) {
   using B = Vec<Tag>;
+  if constexpr (N > 0) {
+    ldlt_solve_registers<Tag, N>(w, x);
+    return;
+  }
   const int n = N > 0 ? N : w.n;
   for (int j = 0; j < n; ++j) {
     B pivot = load<B>(w.M, j + j * n);
