@@ -28,6 +28,11 @@ class DurableFile {
   DurableFile(const DurableFile&) = delete;
   ~DurableFile();
   void write(const char* data, std::size_t size);
+  // Asks the kernel to start writing what write() has handed it so far to the disk, without
+  // waiting (Linux sync_file_range). A file written over a long command calls it after each
+  // piece, so commit()'s fsync has only the last piece left to wait for. A file system that
+  // cannot start an early writeback leaves it all to commit().
+  void start_writeback();
   void commit();
   const std::string& path() const { return path_; }
 
@@ -35,6 +40,7 @@ class DurableFile {
   [[noreturn]] void fail(int err) const;
   std::string path_, tmp_;
   int fd_ = -1;
+  long long written_ = 0, handed_ = 0;  // bytes written / bytes whose writeback has started
 };
 
 // Writes path through path.tmp.<pid> and a rename, with fsync (a DurableFile written at once).

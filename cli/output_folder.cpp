@@ -47,7 +47,8 @@ DurableFile::DurableFile(std::string path)
   if (fd_ < 0) fail(errno);
 }
 
-DurableFile::DurableFile(DurableFile&& o) noexcept : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), fd_(o.fd_) {
+DurableFile::DurableFile(DurableFile&& o) noexcept
+    : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), fd_(o.fd_), written_(o.written_), handed_(o.handed_) {
   o.fd_ = -1;
   o.tmp_.clear();
 }
@@ -70,6 +71,17 @@ void DurableFile::write(const char* data, std::size_t size) {
     }
     done += static_cast<std::size_t>(n);
   }
+  written_ += static_cast<long long>(size);
+}
+
+void DurableFile::start_writeback() {
+  if (fd_ < 0) throw std::logic_error("DurableFile::start_writeback after commit");
+  if (written_ == handed_) return;
+  if (::sync_file_range(fd_, handed_, written_ - handed_, SYNC_FILE_RANGE_WRITE) != 0) {
+    // EINVAL, ESPIPE, ENOSYS, EOPNOTSUPP: no early writeback here; commit()'s fsync does it all
+    if (errno != EINVAL && errno != ESPIPE && errno != ENOSYS && errno != EOPNOTSUPP) fail(errno);
+  }
+  handed_ = written_;
 }
 
 void DurableFile::commit() {
@@ -256,7 +268,10 @@ StagedStream::~StagedStream() {
   unit_->staged_.clear();
 }
 
-void StagedStream::write(const char* data, std::size_t size) { file_.write(data, size); }
+void StagedStream::write(const char* data, std::size_t size) {
+  file_.write(data, size);
+  file_.start_writeback();
+}
 
 void StagedStream::commit() {
   file_.commit();
