@@ -54,7 +54,8 @@ RunResult run_once(const Experiment& x, long lanes, const std::function<void(dou
   ro.record = true;
   ro.decimation = x.decimation;
   ro.progress = progress;
-  ro.rows = csv.sink();  // timeseries.csv is formatted on a second thread while the run goes on
+  ro.rows = csv.sink();   // timeseries.csv is formatted on a second thread while the run goes on,
+  ro.stream_only = true;  // from a window of rows: the run holds a few stretches, not all 20 000 rows
   if (lanes != 1 && lanes::lanes_unsupported(x.plant, x.selected()).empty()) {
     lanes::LaneOptions options;
     options.lanes = static_cast<int>(lanes);

@@ -66,11 +66,19 @@ bool ClosedLoop::out_of_bounds(const Eigen::VectorXd& q, const Eigen::VectorXd& 
   return false;
 }
 
-Trace Trace::sized(double dt, long ticks, int n, int decimation, bool surface, bool full_rate) {
+Eigen::Index stream_window(long ticks, int decimation) {
+  const long dec = std::max(1, decimation);
+  const long stretch = std::max<long>(1, ticks / 100);
+  return 4 * ((stretch + dec - 1) / dec + 1);
+}
+
+Trace Trace::sized(double dt, long ticks, int n, int decimation, bool surface, bool full_rate, Eigen::Index window) {
   Trace tr;
   tr.dt = dt;
   const long dec = std::max(1, decimation);
-  const Eigen::Index rows = (ticks + dec - 1) / dec;
+  const Eigen::Index all = (ticks + dec - 1) / dec;
+  const Eigen::Index rows = window > 0 ? std::min(window, all) : all;
+  tr.window = window > 0 ? rows : 0;
   if (full_rate) {
     tr.e_full.setZero(ticks, n);
     tr.tau_full.setZero(ticks, n);
@@ -84,6 +92,12 @@ Trace Trace::sized(double dt, long ticks, int n, int decimation, bool surface, b
 void Trace::trim(long ticks, Eigen::Index kept_rows) {
   rows = kept_rows;
   const Eigen::Index n = q.cols();
+  if (window > 0) {
+    window = rows = 0;
+    t.clear();
+    for (SampleMatrix* m : {&q, &dq, &q_ref, &e, &tau, &s})
+      if (m->size() > 0) m->resize(0, n);
+  }
   t.resize(static_cast<std::size_t>(kept_rows));
   for (SampleMatrix* m : {&q, &dq, &q_ref, &e, &tau}) m->conservativeResize(kept_rows, n);
   if (s.rows() > 0) s.conservativeResize(kept_rows, n);
@@ -103,7 +117,9 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   if (options.record) {
     if (!metrics_stream_) metrics_stream_.emplace(metrics_, Tc, n, true_.effort_limit, ticks_);
     metrics_stream_->reset();
-    r.trace = Trace::sized(Tc, ticks_, n, dec, law_has_surface(spec.law()), options.full_rate);
+    if (options.stream_only && !options.rows) throw std::invalid_argument("RunOptions::stream_only needs rows");
+    r.trace = Trace::sized(Tc, ticks_, n, dec, law_has_surface(spec.law()), options.full_rate,
+                           options.stream_only ? stream_window(ticks_, dec) : 0);
   }
 
   // Initial state: q(0) = q_d(0) + e(0), dq(0) = dq_d(0) + ė(0).
@@ -161,7 +177,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
         r.trace.tau_full.row(k) = tau_.transpose();
       }
       if (k % dec == 0) {
-        const Eigen::Index row = k / dec;
+        const Eigen::Index row = r.trace.slot(k / dec);
         r.trace.t[static_cast<std::size_t>(row)] = t;
         r.trace.q.row(row) = q.transpose();
         r.trace.dq.row(row) = dq.transpose();
@@ -170,7 +186,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
         r.trace.tau.row(row) = tau_.transpose();
         if (const Eigen::VectorXd* s = controller->surface(); s && r.trace.s.rows() > 0)
           r.trace.s.row(row) = s->transpose();
-        r.trace.rows = row + 1;
+        r.trace.rows = k / dec + 1;
       }
     }
     if ((k + 1) % options.bound_check_ticks == 0) {

@@ -142,11 +142,12 @@ void append_timeseries_rows(const Trace& tr, Eigen::Index from, Eigen::Index to,
   };
   for (Eigen::Index r = from; r < to; ++r) {
     char* p = buf.data();
-    p = number(p, tr.t[static_cast<std::size_t>(r)], std::chars_format::fixed, 6);
+    const Eigen::Index at = tr.slot(r);
+    p = number(p, tr.t[static_cast<std::size_t>(at)], std::chars_format::fixed, 6);
     const auto put = [&](const SampleMatrix& m) {
       for (Eigen::Index i = 0; i < n; ++i) {
         *p++ = ',';
-        p = number(p, m(r, i), std::chars_format::general, 9);
+        p = number(p, m(at, i), std::chars_format::general, 9);
       }
     };
     for (const SampleMatrix* m : {&tr.q, &tr.dq, &tr.q_ref, &tr.e, &tr.tau}) put(*m);

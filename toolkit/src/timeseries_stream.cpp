@@ -35,13 +35,19 @@ void TimeseriesStream::offer(const Trace& trace, Eigen::Index rows, bool last) {
   if (!trace_) {
     text_ = timeseries_csv_header(trace);
     // about 6 columns per joint of up to 14 characters: every row kept, or a stretch written on
-    const std::size_t kept = write_ ? std::max<std::size_t>(1, trace.t.size() / 50) : trace.t.size();
+    // (a windowed trace holds a few stretches)
+    const std::size_t rows = trace.t.size(), stretch = trace.window > 0 ? rows / 4 : rows / 50;
+    const std::size_t kept = write_ ? std::max<std::size_t>(1, stretch) : rows;
     text_.reserve(text_.size() + kept * static_cast<std::size_t>(trace.q.cols()) * 6 * 14);
   }
   trace_ = &trace;
+  const Eigen::Index before = ready_;
   ready_ = rows;
   changed_.notify_all();
-  if (last) changed_.wait(lock, [&] { return done_ >= ready_ || failed_; });
+  // last: the trace may move when this returns. A windowed trace (RunOptions::stream_only): the
+  // run writes its next stretch over the oldest rows, so the stretch offered before must be done.
+  const Eigen::Index need = last ? ready_ : (trace.window > 0 ? before : 0);
+  if (need > done_) changed_.wait(lock, [&] { return done_ >= need || failed_; });
 }
 
 void TimeseriesStream::work() {

@@ -226,8 +226,9 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
   Impl& I = *impl_;
   const LoopView& L = I.data.view;
   const Eigen::Index n = L.n, ticks = L.ticks;
+  if (options.stream_only && !options.rows) throw std::invalid_argument("RunOptions::stream_only needs rows");
   Trace tr = Trace::sized(L.period, ticks, static_cast<int>(n), options.decimation, law_has_surface(spec.law()),
-                          options.full_rate);
+                          options.full_rate, options.stream_only ? stream_window(ticks, options.decimation) : 0);
   MetricsAccumulator metrics(I.metrics, L.period, n, I.effort_limit, ticks);
   std::vector<double> row(static_cast<std::size_t>(2 * n));
   LaneRecorder rec;
@@ -245,6 +246,7 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
   rec.e = tr.e.data();
   rec.tau = tr.tau.data();
   rec.s = tr.s.rows() > 0 ? tr.s.data() : nullptr;
+  rec.window = static_cast<long>(tr.window);
   load(0, spec);
   Group& g = I.group_of(0);
   // The other lanes of the vector run the same θ from the same state, so every lane of it carries

@@ -281,7 +281,7 @@ void record_lanes(const LoopView& L, const GroupView& g, const Mask<Vec<Tag>>& s
         r.tau_full[k * n + i] = r.tau_row[i];
       }
     if (!r.t || k % r.decimation != 0) continue;
-    const long row = k / r.decimation;
+    const long row = r.window > 0 ? (k / r.decimation) % r.window : k / r.decimation;
     r.t[row] = static_cast<double>(k) * L.period;
     for (int i = 0; i < n; ++i) {
       r.q[row * n + i] = g.q[i * V + l];
@@ -291,7 +291,7 @@ void record_lanes(const LoopView& L, const GroupView& g, const Mask<Vec<Tag>>& s
       r.tau[row * n + i] = g.tau[i * V + l];
       if (r.s) r.s[row * n + i] = g.s[i * V + l];
     }
-    r.rows = row + 1;
+    r.rows = k / r.decimation + 1;
   }
 }
 

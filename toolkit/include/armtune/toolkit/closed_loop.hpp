@@ -49,6 +49,12 @@ struct RunOptions {
   // final, and once more with last = true before the run returns; the trace's arrays stay where
   // they are until that call returns (TimeseriesStream formats rows while the run goes on).
   std::function<void(const Trace& trace, Eigen::Index rows, bool last)> rows;
+  // With rows: the trace keeps only a window of the latest rows (Trace::window, stream_window()),
+  // for a caller that needs them only in `rows` (simulate's timeseries.csv), so a long run does
+  // not hold — nor touch fresh memory for — all its rows. The sink must then be done with every
+  // row before its previous call's `rows` when a call returns (TimeseriesStream waits for that),
+  // and the result's trace ends with no rows.
+  bool stream_only = false;
 };
 
 // Signals of a recorded run: the decimated columns feed timeseries.csv; full-rate e and τ only
@@ -59,13 +65,25 @@ struct Trace {
   std::vector<double> t;                 // decimated times, s
   SampleMatrix q, dq, q_ref, e, tau, s;  // decimated, rows × n (s empty without surface)
   Eigen::Index rows = 0;
+  // 0: row r of the run is row r of the arrays. > 0 (RunOptions::stream_only): the arrays hold
+  // `window` rows and row r of the run is in row r % window (slot()), while `rows` counts them all.
+  Eigen::Index window = 0;
 
+  Eigen::Index slot(Eigen::Index row) const { return window > 0 ? row % window : row; }
   // The buffers of a run of `ticks` ticks of n joints recording every `decimation`-th tick (s
   // only with a `surface`, e_full and tau_full only with `full_rate`), zeroed; rows stays 0.
-  static Trace sized(double dt, long ticks, int n, int decimation, bool surface, bool full_rate);
-  // Cuts the buffers to the `ticks` ticks and `rows` decimated rows a run recorded (rows = rows).
+  // window > 0: only that many decimated rows (a ring, see above).
+  static Trace sized(double dt, long ticks, int n, int decimation, bool surface, bool full_rate,
+                     Eigen::Index window = 0);
+  // Cuts the buffers to the `ticks` ticks and `rows` decimated rows a run recorded (rows = rows);
+  // a windowed trace instead lets go of its rows (rows = 0, window = 0).
   void trim(long ticks, Eigen::Index rows);
 };
+
+// The window of a stream_only run of `ticks` ticks: four of the stretches it hands to
+// RunOptions::rows (one every 1 % of the ticks), so the kernel writes one stretch while the
+// sink formats the one before.
+Eigen::Index stream_window(long ticks, int decimation);
 
 // How a run ended (method.md §4.3, §6.3–6.4): it ran to the horizon, it failed (diverged,
 // non-finite values, a state bound or the cost ceiling: scored with the penalty), or it stopped

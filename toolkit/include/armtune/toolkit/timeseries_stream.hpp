@@ -1,12 +1,14 @@
 // timeseries.csv formatted while the run goes on (docs/lanes.md "One run", simulate): a second
 // thread turns the rows a recorded run has finished into text — and, given a writer, hands each
 // stretch on at once (simulate writes it to its staged file) — so that the file costs the run
-// almost no time. The text is exactly timeseries_csv(the run's final trace).
+// almost no time. The text is exactly timeseries_csv(the run's final trace) — or, with
+// RunOptions::stream_only (the run keeps a window of rows, not all of them), what that text would
+// have been had the run kept every row.
 //
 //   TimeseriesStream stream([&](const std::string& text) { file.write(text.data(), text.size()); });
-//   RunOptions ro;  ro.record = true;  ro.rows = stream.sink();
+//   RunOptions ro;  ro.record = true;  ro.rows = stream.sink();  ro.stream_only = true;
 //   RunResult r = loop.run(spec, ro);
-//   stream.finish(r.trace);   // the file now holds timeseries_csv(r.trace)
+//   stream.finish(r.trace);   // the file now holds the run's rows
 #pragma once
 
 #include <condition_variable>
@@ -32,7 +34,8 @@ class TimeseriesStream {
   TimeseriesStream& operator=(const TimeseriesStream&) = delete;
 
   // RunOptions::rows for the run: hands the finished rows to the formatting thread; with
-  // last = true it waits until they are formatted (the trace may move after that call).
+  // last = true it waits until they are formatted (the trace may move after that call), and for
+  // a windowed trace until the rows offered in the call before are (they may then be overwritten).
   std::function<void(const Trace&, Eigen::Index, bool)> sink();
 
   // After the run, with its final trace: stops the thread and completes the text — the streamed

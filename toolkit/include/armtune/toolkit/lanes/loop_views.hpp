@@ -110,7 +110,8 @@ struct LaneRecorder {
   double *e_row = nullptr, *tau_row = nullptr;
   double *e_full = nullptr, *tau_full = nullptr;
   double *t = nullptr, *q = nullptr, *dq = nullptr, *q_ref = nullptr, *e = nullptr, *tau = nullptr, *s = nullptr;
-  long rows = 0;  // decimated rows written
+  long rows = 0;    // decimated rows written
+  long window = 0;  // > 0: the row arrays hold this many rows, row r in r % window (Trace::window)
 };
 
 struct GroupView {
