@@ -1,11 +1,9 @@
 #include "job_list_mpi.hpp"
 
-#include <mpi.h>
+#include <dlfcn.h>
 #include <signal.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -14,12 +12,12 @@
 #include <map>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
 #include "../study_common.hpp"
 #include "armtune/config/config.hpp"
+#include "mpi_transport.hpp"
 
 namespace armtune::cli {
 
@@ -31,7 +29,9 @@ enum Tag : int { kReady = 1, kResult = 2, kFailed = 3, kJob = 4, kStop = 5 };
 
 // Time rank 0 sleeps between polls: a job takes seconds at least, and a busy MPI wait would take
 // a core from the workers on a shared machine.
-constexpr std::chrono::milliseconds kPoll{10};
+constexpr int kPollMs = 10;
+// How often a rank that is done checks whether every other one is (finalize_quietly).
+constexpr int kFinalizePollMs = 50;
 
 void put_u64(std::string& b, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) b.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
@@ -95,41 +95,31 @@ JobResult decode_result(const std::string& b, std::size_t& k) {
   return r;
 }
 
-void send(const std::string& b, int to, int tag) {
-  if (b.size() > static_cast<std::size_t>(INT_MAX)) throw std::runtime_error("--mpi: a job's files exceed 2 GiB");
-  MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
+// The MPI module next to the binary (the build tree) or where `cmake --install` puts it
+// (ARMTUNE_MODULE_DIR, relative to the binary's folder); opened once, on the first --mpi call.
+MpiTransport& mpi() {
+  static MpiTransport* transport = [] {
+    char exe[4096];
+    const ssize_t len = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    std::string dir = len > 0 ? std::string(exe, static_cast<std::size_t>(len)) : std::string(".");
+    dir = dir.substr(0, dir.find_last_of('/') + 1);
+    std::string tried;
+    for (const std::string& path : {dir + "armtune_mpi.so", dir + ARMTUNE_MODULE_DIR "/armtune_mpi.so"}) {
+      // RTLD_GLOBAL: Open MPI's own components, which it opens in turn, look for its symbols there
+      void* h = ::dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
+      if (!h) {
+        tried += std::string(tried.empty() ? "" : "; ") + ::dlerror();
+        continue;
+      }
+      if (auto* entry = reinterpret_cast<MpiTransport* (*)()>(::dlsym(h, "armtune_mpi_transport"))) return entry();
+      tried += (tried.empty() ? "" : "; ") + path + ": no armtune_mpi_transport";
+    }
+    throw ConfigError("--mpi: cannot load the MPI module armtune_mpi.so (" + tried + ")");
+  }();
+  return *transport;
 }
 
-// Receives the next message from `from` (MPI_ANY_SOURCE: anyone), sleeping between polls when
-// `sleepy`; returns its tag and fills `b` and `source`.
-int receive(int from, bool sleepy, std::string& b, int& source) {
-  MPI_Status st;
-  int flag = 0;
-  for (;;) {
-    MPI_Iprobe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-    if (flag) break;
-    if (sleepy) std::this_thread::sleep_for(kPoll);
-  }
-  int count = 0;
-  MPI_Get_count(&st, MPI_BYTE, &count);
-  b.assign(static_cast<std::size_t>(count), '\0');
-  MPI_Recv(b.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  source = st.MPI_SOURCE;
-  return st.MPI_TAG;
-}
-
-// Leaves MPI without spinning in MPI_Finalize while other ranks still work.
-void finalize_quietly() {
-  MPI_Request req;
-  MPI_Ibarrier(MPI_COMM_WORLD, &req);
-  int done = 0;
-  for (;;) {
-    MPI_Test(&req, &done, MPI_STATUS_IGNORE);
-    if (done) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  MPI_Finalize();
-}
+void send(const std::string& b, int to, int tag) { mpi().send(b, to, tag); }
 
 // ---- what rank 0 says when mpirun stops it (a worker died) -----------------------------------
 
@@ -210,7 +200,7 @@ struct Coordinator {
     while (active > 0) {
       std::string b;
       int w = 0;
-      const int tag = receive(MPI_ANY_SOURCE, /*sleepy=*/true, b, w);
+      const int tag = mpi().receive(MpiTransport::kAnySource, kPollMs, b, w);
       if (tag == kResult) {
         std::size_t k = 0;
         const JobResult r = decode_result(b, k);
@@ -243,7 +233,7 @@ void work(const JobList& jobs, int rank) {
   for (;;) {
     std::string b;
     int from = 0;
-    if (receive(0, /*sleepy=*/false, b, from) == kStop) return;
+    if (mpi().receive(0, /*poll_ms=*/0, b, from) == kStop) return;
     Reader in(b);
     const std::size_t k = in.u64();
     std::string reply;
@@ -270,7 +260,7 @@ std::string check_and_list(const JobList& jobs, const JobFolder& folder, int ran
   char word[64] = {0};
   std::snprintf(word, sizeof word, "%s", mine.c_str());
   std::vector<char> all(rank == 0 ? sizeof word * static_cast<std::size_t>(size) : 1);
-  MPI_Gather(word, sizeof word, MPI_CHAR, all.data(), sizeof word, MPI_CHAR, 0, MPI_COMM_WORLD);
+  mpi().gather(word, sizeof word, all.data());
   std::string error;
   if (rank == 0) {
     for (int r = 1; r < size && error.empty(); ++r) {
@@ -288,10 +278,7 @@ std::string check_and_list(const JobList& jobs, const JobFolder& folder, int ran
       error = e.what();
     }
   }
-  unsigned long long n = error.size();
-  MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
-  error.resize(n);
-  MPI_Bcast(error.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+  mpi().broadcast(error);
   return error;
 }
 
@@ -310,9 +297,9 @@ JobListOutcome coordinate(const JobList& jobs, const JobFolder& folder, OutputFo
     c.run(size - 1, progress);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armtune: error on rank 0: %s\n", e.what());
-    MPI_Abort(MPI_COMM_WORLD, 1);
+    mpi().abort(1);
   }
-  finalize_quietly();
+  mpi().finalize_quietly(kFinalizePollMs);
   std::size_t all_finished = 0;
   const std::vector<std::size_t> missing = unfinished_jobs(jobs, 0, 0, all_finished);
   if (missing.empty()) return {std::nullopt, std::move(out)};
@@ -324,13 +311,10 @@ JobListOutcome coordinate(const JobList& jobs, const JobFolder& folder, OutputFo
 }  // namespace
 
 JobListOutcome run_job_list_mpi(const JobList& jobs, const JobFolder& folder) {
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   int rank = 0, size = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  mpi().init(rank, size);
   if (size == 1) {  // nobody to hand jobs to: a plain run
-    MPI_Finalize();
+    mpi().finalize();
     return run_job_list(jobs, folder, Distribution{});
   }
   std::optional<OutputFolder> out;
@@ -338,13 +322,13 @@ JobListOutcome run_job_list_mpi(const JobList& jobs, const JobFolder& folder) {
   std::size_t finished = 0;
   const std::string error = check_and_list(jobs, folder, rank, size, out, pending, finished);
   if (!error.empty()) {
-    MPI_Finalize();
+    mpi().finalize();
     if (rank == 0) throw ConfigError(error);
     return {2, std::nullopt};
   }
   if (rank == 0) return coordinate(jobs, folder, std::move(*out), size, pending, finished);
   work(jobs, rank);
-  finalize_quietly();
+  mpi().finalize_quietly(kFinalizePollMs);
   return {0, std::nullopt};
 }
 
