@@ -74,7 +74,7 @@ file(GLOB_RECURSE armtune_lane_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 # emit xsimd's inline helpers that are not templated on the target (constants, bit casts) as
 # weak symbols, which the linker could hand to another target's caller (tests/lanes_symbols.sh).
 foreach(src ${armtune_lane_srcs})
-  set(opts -ffp-contract=off)
+  set(opts -ffp-contract=off -falign-functions=64)
   if(src MATCHES "_(sse2|avx2|avx512)\\.cpp$")
     list(APPEND opts $<$<CONFIG:Debug>:-O2> -Wno-maybe-uninitialized)  # GCC 12: false positives in xsimd
   endif()
