@@ -134,7 +134,25 @@ target_link_libraries(armtune_all INTERFACE armtune_config armtune_plants armtun
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(armtune_cli ${cli_srcs})
 set_target_properties(armtune_cli PROPERTIES OUTPUT_NAME armtune)
-target_link_libraries(armtune_cli PRIVATE armtune::armtune CLI11::CLI11 armtune_warnings)
+target_link_libraries(armtune_cli PRIVATE armtune::armtune CLI11::CLI11 armtune_warnings ${CMAKE_DL_LIBS})
+# Modules the binary opens only for the commands that need them (cli/module_loader.hpp): beside
+# the binary in the build tree, in <libdir>/armtune when installed.
+file(RELATIVE_PATH armtune_module_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/armtune)
+target_compile_definitions(armtune_cli PRIVATE ARMTUNE_MODULE_DIR="${armtune_module_dir}")
+# The Ceres solve of the curve fits (analysis/curve_solver.hpp) as the module armtune_curve_fit.so:
+# the binary defines detail::solve_curve by opening it (cli/curve_solver_module.cpp), so it takes
+# no copy of curve_solver_ceres.cpp from the analysis library, and --as-needed then drops the
+# shared libraries only Ceres uses (glog, SuiteSparse, LAPACK) from what every command loads.
+add_library(armtune_curve_fit MODULE ${CMAKE_CURRENT_SOURCE_DIR}/analysis/src/curve_solver_ceres.cpp)
+set_target_properties(armtune_curve_fit PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_options(armtune_curve_fit PRIVATE -Wl,--exclude-libs,ALL)  # libceres.a keeps its symbols to itself
+target_include_directories(armtune_curve_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/analysis/include)
+target_compile_definitions(armtune_curve_fit PRIVATE ARMTUNE_CURVE_FIT_MODULE=1)
+target_link_libraries(armtune_curve_fit PRIVATE Ceres::ceres armtune_warnings)
+add_dependencies(armtune_cli armtune_curve_fit)
+target_link_options(armtune_cli PRIVATE -Wl,--as-needed)
+install(TARGETS armtune_curve_fit LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/armtune)
 # `--mpi` (issue 15): on when an MPI is found (Debian: libopenmpi-dev). Its driver lives in
 # cli/mpi/, outside the cli/*.cpp glob, so a binary without MPI has none of its code.
 find_package(MPI COMPONENTS CXX QUIET)
@@ -151,9 +169,7 @@ if(ARMTUNE_MPI)
   target_link_libraries(armtune_mpi PRIVATE MPI::MPI_CXX armtune_warnings)
   add_dependencies(armtune_cli armtune_mpi)
   target_sources(armtune_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi/job_list_mpi.cpp)
-  target_link_libraries(armtune_cli PRIVATE ${CMAKE_DL_LIBS})
-  file(RELATIVE_PATH armtune_module_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/armtune)
-  target_compile_definitions(armtune_cli PRIVATE ARMTUNE_WITH_MPI=1 ARMTUNE_MODULE_DIR="${armtune_module_dir}")
+  target_compile_definitions(armtune_cli PRIVATE ARMTUNE_WITH_MPI=1)
   install(TARGETS armtune_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/armtune)
   message(STATUS "armtune: --mpi enabled (${MPIEXEC_EXECUTABLE})")
 endif()
@@ -179,6 +195,7 @@ if(ARMTUNE_BUILD_BENCH)
 endif()
 if(ARMTUNE_FUZZ)
   set_target_properties(armtune_cli PROPERTIES EXCLUDE_FROM_ALL ON)  # the fuzz build needs only the libraries
+  set_target_properties(armtune_curve_fit PROPERTIES EXCLUDE_FROM_ALL ON)
   if(TARGET armtune_mpi)
     set_target_properties(armtune_mpi PROPERTIES EXCLUDE_FROM_ALL ON)
   endif()

@@ -29,6 +29,7 @@
 #include "armtune/toolkit/parallel.hpp"
 #include "armtune/toolkit/run_record.hpp"
 #include "commands.hpp"
+#include "curve_solver_module.hpp"
 #include "flag_values.hpp"
 #include "limits.hpp"
 #include "load.hpp"
@@ -222,6 +223,7 @@ int run_sweep_boundary(SweepOptions o) {
   check_recorded_runs(x,
                       resolve_threads(static_cast<std::size_t>(sweep.threads), static_cast<std::size_t>(sweep.points)));
   if (o.out.empty()) o.out = "out/sweep-" + sweep.param;
+  require_curve_fit("sweep-boundary");  // the fits' module loads (a broken installation stops here)
 
   BoundarySweep sw;
   double wall = 0.0;

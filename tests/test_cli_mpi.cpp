@@ -114,7 +114,7 @@ TEST(CliMpi, TheModuleIsLoadedOnlyUnderMpi) {
   const test::CliOutput r =
       test::run_shell((alone / "armtune").string() + " " + kStudy + test::out_flag(d) + " --mpi", "no_module");
   EXPECT_EQ(r.code, 2) << r.out << r.err;
-  EXPECT_NE(r.err.find("--mpi: cannot load the MPI module armtune_mpi.so"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--mpi: cannot load the module armtune_mpi.so"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d));
 }
 

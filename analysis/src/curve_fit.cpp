@@ -1,7 +1,6 @@
-// Ceres fits of sensitivity curves (method.md §8.3). See curve_fit.hpp.
+// Ceres fits of sensitivity curves (method.md §8.3). See curve_fit.hpp; the solve itself is
+// curve_solver.hpp's.
 #include "armtune/analysis/curve_fit.hpp"
-
-#include <ceres/ceres.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,55 +9,29 @@
 #include <stdexcept>
 #include <utility>
 
+#include "armtune/analysis/curve_solver.hpp"
 #include "armtune/analysis/statistics.hpp"
 #include "armtune/config/fields.hpp"
 
 namespace armtune {
+
+using detail::CurveProblem;
+using detail::CurveSolution;
+using detail::solve_curve;
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Residuals r = y − ŷ(x) with ln x precomputed; one parameter block per parameter so a fixed
-// exponent is simply a constant block and the bounds apply per parameter.
-struct PowerResidual {
-  double log_x, y;
-  template <class T>
-  bool operator()(const T* a, const T* b, const T* c, T* r) const {
-    using std::exp;
-    r[0] = T(y) - (a[0] + b[0] * exp(c[0] * log_x));
-    return true;
-  }
-};
-struct LogLinearResidual {
-  double log_x, y;
-  template <class T>
-  bool operator()(const T* a, const T* b, T* r) const {
-    r[0] = T(y) - (a[0] + b[0] * log_x);
-    return true;
-  }
-};
-struct PowerLawResidual {
-  double log_x, y;
-  template <class T>
-  bool operator()(const T* b, const T* c, T* r) const {
-    using std::exp;
-    r[0] = T(y) - b[0] * exp(c[0] * log_x);
-    return true;
-  }
-};
-
 bool has_exponent(CurveModel m) { return m != CurveModel::loglinear; }
 // Index of c in θ (power: 2, powerlaw: 1), or −1.
-int exponent_index(CurveModel m) {
-  return m == CurveModel::power ? 2 : (m == CurveModel::powerlaw ? 1 : -1);
-}
+int exponent_index(CurveModel m) { return m == CurveModel::power ? 2 : (m == CurveModel::powerlaw ? 1 : -1); }
 
 // Least squares of y on [1, z] (with_intercept) or [z]: returns (intercept, slope, SSR).
 struct LinearFit {
   double a = 0.0, b = 0.0, ssr = std::numeric_limits<double>::infinity();
 };
-LinearFit linear_ls(const std::vector<double>& z, const std::vector<double>& y,
-                    bool with_intercept) {
+LinearFit linear_ls(const std::vector<double>& z, const std::vector<double>& y, bool with_intercept) {
   LinearFit f;
   const std::size_t n = z.size();
   if (with_intercept) {
@@ -90,8 +63,7 @@ LinearFit linear_ls(const std::vector<double>& z, const std::vector<double>& y,
 }
 
 // Best (a, b) for a given exponent c; θ in model order.
-std::pair<std::vector<double>, double> profile_at(CurveModel m, double c,
-                                                  const std::vector<double>& log_x,
+std::pair<std::vector<double>, double> profile_at(CurveModel m, double c, const std::vector<double>& log_x,
                                                   const std::vector<double>& y) {
   std::vector<double> z(log_x.size());
   for (std::size_t i = 0; i < z.size(); ++i) z[i] = std::exp(c * log_x[i]);
@@ -100,8 +72,7 @@ std::pair<std::vector<double>, double> profile_at(CurveModel m, double c,
   return {{f.b, c}, f.ssr};
 }
 
-std::vector<double> automatic_start(CurveModel m, const FitSettings& s,
-                                    const std::vector<double>& log_x,
+std::vector<double> automatic_start(CurveModel m, const FitSettings& s, const std::vector<double>& log_x,
                                     const std::vector<double>& y) {
   if (m == CurveModel::loglinear) {
     const LinearFit f = linear_ls(log_x, y, true);
@@ -163,17 +134,15 @@ void validate(const std::vector<double>& x, const std::vector<double>& y, const 
   const std::size_t p = curve_model_parameters(m).size();
   if (!s.initial.empty()) {
     if (s.initial.size() != p) {
-      throw std::invalid_argument("FitSettings.initial must have " + std::to_string(p) +
-                                  " values for model '" + curve_model_name(m) + "'");
+      throw std::invalid_argument("FitSettings.initial must have " + std::to_string(p) + " values for model '" +
+                                  curve_model_name(m) + "'");
     }
     for (double v : s.initial) {
       if (!std::isfinite(v)) throw std::invalid_argument("FitSettings.initial is not finite");
     }
     const int ic = exponent_index(m);
-    if (ic >= 0 && !s.fix_exponent &&
-        (s.initial[ic] < s.exponent_min || s.initial[ic] > s.exponent_max)) {
-      throw std::invalid_argument(
-          "FitSettings.initial: exponent outside [exponent_min, exponent_max]");
+    if (ic >= 0 && !s.fix_exponent && (s.initial[ic] < s.exponent_min || s.initial[ic] > s.exponent_max)) {
+      throw std::invalid_argument("FitSettings.initial: exponent outside [exponent_min, exponent_max]");
     }
   }
 }
@@ -214,8 +183,7 @@ ConfidenceBand FitResult::confidence_band(const std::vector<double>& x, double l
   return band;
 }
 
-FitResult fit_curve(const std::vector<double>& x, const std::vector<double>& y,
-                    const FitSettings& s) {
+FitResult fit_curve(const std::vector<double>& x, const std::vector<double>& y, const FitSettings& s) {
   const CurveModel m = curve_model_from_name(s.model);
   const std::vector<std::string> names = curve_model_parameters(m);
   const std::size_t p = names.size();
@@ -246,51 +214,21 @@ FitResult fit_curve(const std::vector<double>& x, const std::vector<double>& y,
   }
   if (s.fix_exponent) theta[ic] = s.fixed_exponent;
 
-  ceres::Problem problem;
-  ceres::LossFunction* loss = nullptr;  // owned by the problem (deleted once)
-  if (s.loss == "huber") loss = new ceres::HuberLoss(s.loss_scale / y_scale);
-  if (s.loss == "cauchy") loss = new ceres::CauchyLoss(s.loss_scale / y_scale);
-  std::vector<double*> blocks;
-  for (std::size_t i = 0; i < p; ++i) blocks.push_back(&theta[i]);
-  for (std::size_t i = 0; i < n; ++i) {
-    switch (m) {
-      case CurveModel::power:
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PowerResidual, 1, 1, 1, 1>(
-                                     new PowerResidual{log_x[i], ys[i]}),
-                                 loss, blocks[0], blocks[1], blocks[2]);
-        break;
-      case CurveModel::loglinear:
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogLinearResidual, 1, 1, 1>(
-                                     new LogLinearResidual{log_x[i], ys[i]}),
-                                 loss, blocks[0], blocks[1]);
-        break;
-      case CurveModel::powerlaw:
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PowerLawResidual, 1, 1, 1>(
-                                     new PowerLawResidual{log_x[i], ys[i]}),
-                                 loss, blocks[0], blocks[1]);
-        break;
-    }
-  }
-  if (ic >= 0) {
-    if (s.fix_exponent) {
-      problem.SetParameterBlockConstant(blocks[ic]);
-    } else {
-      problem.SetParameterLowerBound(blocks[ic], 0, s.exponent_min);
-      problem.SetParameterUpperBound(blocks[ic], 0, s.exponent_max);
-    }
-  }
-
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = s.max_iterations;
-  options.function_tolerance = 1e-15;
-  options.parameter_tolerance = 1e-14;
-  options.gradient_tolerance = 1e-30;  // relative criteria above decide; this one is absolute
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  options.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  CurveProblem problem;
+  problem.model = m;
+  problem.log_x = std::move(log_x);
+  problem.y = std::move(ys);
+  problem.theta = std::move(theta);
+  problem.exponent_index = ic;
+  problem.fix_exponent = s.fix_exponent;
+  problem.exponent_min = s.exponent_min;
+  problem.exponent_max = s.exponent_max;
+  problem.loss = s.loss;
+  problem.loss_scale = s.loss_scale / y_scale;
+  problem.max_iterations = s.max_iterations;
+  CurveSolution solution;
+  solve_curve(problem, solution);
+  const std::vector<double>& th = problem.theta;
 
   FitResult r;
   r.model = m;
@@ -298,8 +236,8 @@ FitResult fit_curve(const std::vector<double>& x, const std::vector<double>& y,
   r.n = n;
   r.free_parameters = p_free;
   r.dof = n - p_free;
-  r.converged = summary.termination_type == ceres::CONVERGENCE;
-  r.report = summary.BriefReport();
+  r.converged = solution.converged;
+  r.report = solution.report;
   r.is_free.assign(p, true);
   if (s.fix_exponent) r.is_free[ic] = false;
 
@@ -307,11 +245,10 @@ FitResult fit_curve(const std::vector<double>& x, const std::vector<double>& y,
   std::vector<double> unscale(p, y_scale);
   if (ic >= 0) unscale[ic] = 1.0;
   r.parameters.resize(p);
-  for (std::size_t i = 0; i < p; ++i) r.parameters[i] = theta[i] * unscale[i];
+  for (std::size_t i = 0; i < p; ++i) r.parameters[i] = th[i] * unscale[i];
   if (ic >= 0 && !s.fix_exponent) {
-    const double tol = 1e-9 * (1.0 + std::fabs(theta[ic]));
-    r.exponent_at_bound = std::fabs(theta[ic] - s.exponent_min) <= tol ||
-                          std::fabs(theta[ic] - s.exponent_max) <= tol;
+    const double tol = 1e-9 * (1.0 + std::fabs(th[ic]));
+    r.exponent_at_bound = std::fabs(th[ic] - s.exponent_min) <= tol || std::fabs(th[ic] - s.exponent_max) <= tol;
   }
 
   r.residuals.resize(n);
@@ -326,31 +263,19 @@ FitResult fit_curve(const std::vector<double>& x, const std::vector<double>& y,
   }
   r.r_squared = sst > 0.0 ? 1.0 - r.ssr / sst : kNaN;
   // s² in internal units from Ceres's final cost ½Σρ(r²) (= ½ SSR without a robust loss).
-  const double s2_internal = 2.0 * summary.final_cost / static_cast<double>(r.dof);
+  const double s2_internal = 2.0 * solution.final_cost / static_cast<double>(r.dof);
   r.residual_variance = s2_internal * y_scale * y_scale;
 
   r.covariance = Eigen::MatrixXd::Zero(p, p);
   r.standard_errors.assign(p, 0.0);
-  ceres::Covariance::Options copt;
-  copt.algorithm_type = ceres::DENSE_SVD;
-  copt.num_threads = 1;
-  ceres::Covariance cov(copt);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (std::size_t i = 0; i < p; ++i) {
-    for (std::size_t j = i; j < p; ++j) {
-      if (r.is_free[i] && r.is_free[j]) pairs.emplace_back(blocks[i], blocks[j]);
-    }
-  }
-  r.covariance_ok = cov.Compute(pairs, &problem);
+  r.covariance_ok = solution.covariance_ok;
   for (std::size_t i = 0; i < p; ++i) {
     for (std::size_t j = i; j < p; ++j) {
       double v = 0.0;
-      if (!r.covariance_ok) {
+      if (!r.covariance_ok)
         v = kNaN;
-      } else if (r.is_free[i] && r.is_free[j]) {
-        cov.GetCovarianceBlock(blocks[i], blocks[j], &v);
-        v *= s2_internal * unscale[i] * unscale[j];
-      }
+      else if (r.is_free[i] && r.is_free[j])
+        v = solution.covariance[i * p + j] * (s2_internal * unscale[i] * unscale[j]);
       r.covariance(i, j) = r.covariance(j, i) = v;
     }
     r.standard_errors[i] = r.covariance_ok ? std::sqrt(std::max(r.covariance(i, i), 0.0)) : kNaN;

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "../module_loader.hpp"
 #include "../study_common.hpp"
 #include "armtune/config/config.hpp"
 #include "mpi_transport.hpp"
@@ -95,27 +96,11 @@ JobResult decode_result(const std::string& b, std::size_t& k) {
   return r;
 }
 
-// The MPI module next to the binary (the build tree) or where `cmake --install` puts it
-// (ARMTUNE_MODULE_DIR, relative to the binary's folder); opened once, on the first --mpi call.
+// The MPI module (module_loader.hpp), opened on the first --mpi call. RTLD_GLOBAL: Open MPI's
+// own components, which it opens in turn, look for its symbols there.
 MpiTransport& mpi() {
-  static MpiTransport* transport = [] {
-    char exe[4096];
-    const ssize_t len = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-    std::string dir = len > 0 ? std::string(exe, static_cast<std::size_t>(len)) : std::string(".");
-    dir = dir.substr(0, dir.find_last_of('/') + 1);
-    std::string tried;
-    for (const std::string& path : {dir + "armtune_mpi.so", dir + ARMTUNE_MODULE_DIR "/armtune_mpi.so"}) {
-      // RTLD_GLOBAL: Open MPI's own components, which it opens in turn, look for its symbols there
-      void* h = ::dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
-      if (!h) {
-        tried += std::string(tried.empty() ? "" : "; ") + ::dlerror();
-        continue;
-      }
-      if (auto* entry = reinterpret_cast<MpiTransport* (*)()>(::dlsym(h, "armtune_mpi_transport"))) return entry();
-      tried += (tried.empty() ? "" : "; ") + path + ": no armtune_mpi_transport";
-    }
-    throw ConfigError("--mpi: cannot load the MPI module armtune_mpi.so (" + tried + ")");
-  }();
+  static MpiTransport* const transport = reinterpret_cast<MpiTransport* (*)()>(
+      module_symbol("armtune_mpi.so", "armtune_mpi_transport", RTLD_NOW | RTLD_GLOBAL, "--mpi"))();
   return *transport;
 }
 
