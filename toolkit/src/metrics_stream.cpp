@@ -48,17 +48,18 @@ struct MetricsAccumulator::State {
   MetricsSettings settings;
   Grid grid{};
   Eigen::Index n = 0, half = 0, width = 0, slots = 1, max_samples = 0;
-  std::vector<double> limit, threshold;    // n each, or empty without limits
-  std::vector<double> impacts;             // t_i
-  std::vector<Eigen::Index> start, pre;    // first sample at or after t_i, t_i − pre_impact_window
-  std::vector<Interval> chatter;           // [t_i − T_ch/2, t_i + T_rec) per impact
-  std::vector<Interval> recov;             // ∪ [t_i, t_i + T_rec) over the confirmed impacts, a >= t_ss
-  std::size_t confirmed = 0;               // impacts whose first sample has been pushed
-  Eigen::Index k = 0;                      // samples pushed
-  bool pending_r = false;                  // r(k − 1 − h) computed, not yet committed
+  std::vector<double> limit, threshold;  // n each, or empty without limits
+  std::vector<double> impacts;           // t_i
+  std::vector<Eigen::Index> start, pre;  // first sample at or after t_i, t_i − pre_impact_window
+  std::vector<Interval> chatter;         // [t_i − T_ch/2, t_i + T_rec) per impact
+  std::vector<Interval> recov;           // ∪ [t_i, t_i + T_rec) over the confirmed impacts, a >= t_ss
+  std::size_t confirmed = 0;             // impacts whose first sample has been pushed
+  Eigen::Index k = 0;                    // samples pushed
+  Eigen::Index at = 0;                   // k % slots, kept by push without a division
+  bool pending_r = false;                // r(k − 1 − h) computed, not yet committed
   std::vector<Joint> joints;
-  std::vector<double> ring;                // n × slots: the last width + 1 torques
-  std::vector<double> pre_level;           // n × impacts: max |e| over the pre-impact window
+  std::vector<double> ring;       // n × slots: the last width + 1 torques
+  std::vector<double> pre_level;  // n × impacts: max |e| over the pre-impact window
 
   double w_excl(Eigen::Index kk) const {  // held-signal weight outside the recoveries (metrics.hpp)
     const double tk = grid.t(kk), dt = grid.dt;
@@ -79,9 +80,7 @@ struct MetricsAccumulator::State {
     double w_excl = 0.0;
     bool chatter = false;
   };
-  Deferred deferred() const {
-    return {k > 0 ? w_excl(k - 1) : 0.0, pending_r && chatter_sample(k - 1 - half)};
-  }
+  Deferred deferred() const { return {k > 0 ? w_excl(k - 1) : 0.0, pending_r && chatter_sample(k - 1 - half)}; }
   // Adds the deferred terms of the previous sample and of r(k − 1 − h) to `j`.
   void commit(Joint& j, const Deferred& d) const {
     if (k > 0) j.int_excl += j.pending_abs_e * d.w_excl;
@@ -150,6 +149,7 @@ void MetricsAccumulator::reset() {
   State& S = *s_;
   S.confirmed = 0;
   S.k = 0;
+  S.at = 0;
   S.pending_r = false;
   S.recov.clear();
   std::fill(S.joints.begin(), S.joints.end(), Joint{});
@@ -190,6 +190,10 @@ void MetricsAccumulator::push(const double* e, const double* tau) {
   const std::size_t seg = S.confirmed;  // segment of impact seg − 1 (0: before the first impact)
   const bool in_peak = seg > 0 && S.grid.in(k, S.impacts[seg - 1], S.impacts[seg - 1] + S.settings.recovery_window);
   const Eigen::Index slots = S.slots;
+  // Ring slots of samples k, k − width and k − half (width < slots when the window fits the run,
+  // else those samples never come): k % slots without an integer division a joint.
+  const auto back = [&](Eigen::Index by) { return S.at >= by ? S.at - by : S.at - by + slots; };
+  const Eigen::Index now = S.at, gone = k >= S.width ? back(S.width) : 0, mid = k + 1 >= S.width ? back(S.half) : 0;
   for (Eigen::Index i = 0; i < n; ++i) {
     Joint& j = S.joints[static_cast<std::size_t>(i)];
     JointMetrics& r = j.r;
@@ -211,10 +215,10 @@ void MetricsAccumulator::push(const double* e, const double* tau) {
     j.prev_tau = tau[i];
     if (!S.threshold.empty() && ta >= S.threshold[static_cast<std::size_t>(i)]) j.saturated += 1.0;
     double* ring = S.ring.data() + i * slots;
-    ring[k % slots] = tau[i];
+    ring[now] = tau[i];
     j.window.add(tau[i]);
-    if (k >= S.width) j.window.add(-ring[(k - S.width) % slots]);
-    if (k + 1 >= S.width) j.pending_r = ring[(k - S.half) % slots] - j.window.value() / static_cast<double>(S.width);
+    if (k >= S.width) j.window.add(-ring[gone]);
+    if (k + 1 >= S.width) j.pending_r = ring[mid] - j.window.value() / static_cast<double>(S.width);
     // Impacts: the pre-impact levels of the impacts ahead, this segment's peak and excursions.
     for (std::size_t q = S.confirmed; q < S.impacts.size() && S.pre[q] <= k; ++q) {
       double& level = S.pre_level[static_cast<std::size_t>(i * m) + q];
@@ -228,6 +232,7 @@ void MetricsAccumulator::push(const double* e, const double* tau) {
   }
   S.pending_r = k + 1 >= S.width;
   S.k = k + 1;
+  S.at = S.at + 1 == slots ? 0 : S.at + 1;
 }
 
 std::vector<JointMetrics> MetricsAccumulator::finish() const {
