@@ -134,6 +134,8 @@ TEST(TimeseriesStream, AWindowedRunStreamsTheBytesOfTheWholeTrace) {
     EXPECT_EQ(got, expected);
     EXPECT_EQ(r.J, full.J);
     EXPECT_EQ(r.trace.rows, 0) << "a windowed trace lets go of its rows";
+    EXPECT_TRUE(r.trace.t.empty() && r.trace.q.rows() == 0 && r.trace.tau.rows() == 0 && r.trace.s.rows() == 0)
+        << "rows " << r.trace.q.rows() << ", times " << r.trace.t.size();
     EXPECT_EQ(largest, static_cast<std::size_t>(stream_window(ticks, 3)));
     EXPECT_LT(largest * 10, static_cast<std::size_t>((ticks + 2) / 3)) << "the window must be a few stretches";
   });

@@ -90,17 +90,12 @@ Trace Trace::sized(double dt, long ticks, int n, int decimation, bool surface, b
 }
 
 void Trace::trim(long ticks, Eigen::Index kept_rows) {
-  rows = kept_rows;
+  rows = window > 0 ? 0 : kept_rows;  // a windowed trace's rows went to RunOptions::rows
+  window = 0;
   const Eigen::Index n = q.cols();
-  if (window > 0) {
-    window = rows = 0;
-    t.clear();
-    for (SampleMatrix* m : {&q, &dq, &q_ref, &e, &tau, &s})
-      if (m->size() > 0) m->resize(0, n);
-  }
-  t.resize(static_cast<std::size_t>(kept_rows));
-  for (SampleMatrix* m : {&q, &dq, &q_ref, &e, &tau}) m->conservativeResize(kept_rows, n);
-  if (s.rows() > 0) s.conservativeResize(kept_rows, n);
+  t.resize(static_cast<std::size_t>(rows));
+  for (SampleMatrix* m : {&q, &dq, &q_ref, &e, &tau}) m->conservativeResize(rows, n);
+  if (s.rows() > 0) s.conservativeResize(rows, n);
   if (e_full.rows() > 0) {
     e_full.conservativeResize(ticks, n);
     tau_full.conservativeResize(ticks, n);
