@@ -89,6 +89,12 @@ Trace Trace::sized(double dt, long ticks, int n, int decimation, bool surface, b
   return tr;
 }
 
+Trace Trace::for_run(const RunOptions& options, double dt, long ticks, int n, bool surface) {
+  if (options.stream_only && !options.rows) throw std::invalid_argument("RunOptions::stream_only needs rows");
+  return sized(dt, ticks, n, options.decimation, surface, options.full_rate,
+               options.stream_only ? stream_window(ticks, options.decimation) : 0);
+}
+
 void Trace::trim(long ticks, Eigen::Index kept_rows) {
   rows = window > 0 ? 0 : kept_rows;  // a windowed trace's rows went to RunOptions::rows
   window = 0;
@@ -112,9 +118,7 @@ RunResult ClosedLoop::run(const ControllerSpec& spec, const RunOptions& options)
   if (options.record) {
     if (!metrics_stream_) metrics_stream_.emplace(metrics_, Tc, n, true_.effort_limit, ticks_);
     metrics_stream_->reset();
-    if (options.stream_only && !options.rows) throw std::invalid_argument("RunOptions::stream_only needs rows");
-    r.trace = Trace::sized(Tc, ticks_, n, dec, law_has_surface(spec.law()), options.full_rate,
-                           options.stream_only ? stream_window(ticks_, dec) : 0);
+    r.trace = Trace::for_run(options, Tc, ticks_, n, law_has_surface(spec.law()));
   }
 
   // Initial state: q(0) = q_d(0) + e(0), dq(0) = dq_d(0) + ė(0).

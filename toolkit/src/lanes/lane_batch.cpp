@@ -226,9 +226,7 @@ RunResult LaneBatch::run_recorded(const ControllerSpec& spec, const RunOptions& 
   Impl& I = *impl_;
   const LoopView& L = I.data.view;
   const Eigen::Index n = L.n, ticks = L.ticks;
-  if (options.stream_only && !options.rows) throw std::invalid_argument("RunOptions::stream_only needs rows");
-  Trace tr = Trace::sized(L.period, ticks, static_cast<int>(n), options.decimation, law_has_surface(spec.law()),
-                          options.full_rate, options.stream_only ? stream_window(ticks, options.decimation) : 0);
+  Trace tr = Trace::for_run(options, L.period, ticks, static_cast<int>(n), law_has_surface(spec.law()));
   MetricsAccumulator metrics(I.metrics, L.period, n, I.effort_limit, ticks);
   std::vector<double> row(static_cast<std::size_t>(2 * n));
   LaneRecorder rec;

@@ -75,6 +75,10 @@ struct Trace {
   // window > 0: only that many decimated rows (a ring, see above).
   static Trace sized(double dt, long ticks, int n, int decimation, bool surface, bool full_rate,
                      Eigen::Index window = 0);
+  // The buffers a recorded run with `options` needs (its decimation, full_rate and, with
+  // stream_only, the window of stream_window()); throws std::invalid_argument for stream_only
+  // without rows. Both paths (ClosedLoop, the lane kernel's run_recorded) size theirs here.
+  static Trace for_run(const RunOptions& options, double dt, long ticks, int n, bool surface);
   // Cuts the buffers to the `ticks` ticks and `rows` decimated rows a run recorded (rows = rows);
   // a windowed trace instead lets go of its rows (rows = 0, window = 0).
   void trim(long ticks, Eigen::Index rows);
