@@ -251,40 +251,41 @@ void ldlt_solve_registers(const DynamicsView& w, double* x) {
   for (int i = 0; i < N; ++i) store(x, i, y[i]);
 }
 
-// M x = b by M = L D Lᵀ in place of x (dynamics.cpp's ldlt_solve, one division per column).
+// M x = b by M = L D Lᵀ in place of x (dynamics.cpp's ldlt_solve, one division per column): in registers
+// for a compile-time length, else with the factor in w.ldlt and w.inv_d.
 template <class Tag, int N>
 void ldlt_solve(const DynamicsView& w, double* x) {
   using B = Vec<Tag>;
   if constexpr (N > 0) {
     ldlt_solve_registers<Tag, N>(w, x);
-    return;
-  }
-  const int n = N > 0 ? N : w.n;
-  for (int j = 0; j < n; ++j) {
-    B pivot = load<B>(w.M, j + j * n);
-    for (int k = 0; k < j; ++k) {
-      const B f = load<B>(w.ldlt, j + k * n);
-      pivot = pivot - f * f * load<B>(w.ldlt, k + k * n);
+  } else {
+    const int n = w.n;
+    for (int j = 0; j < n; ++j) {
+      B pivot = load<B>(w.M, j + j * n);
+      for (int k = 0; k < j; ++k) {
+        const B f = load<B>(w.ldlt, j + k * n);
+        pivot = pivot - f * f * load<B>(w.ldlt, k + k * n);
+      }
+      const B inv = B(1.0) / pivot;
+      store(w.ldlt, j + j * n, pivot);
+      store(w.inv_d, j, inv);
+      for (int i = j + 1; i < n; ++i) {
+        B a = load<B>(w.M, i + j * n);
+        for (int k = 0; k < j; ++k)
+          a = a - load<B>(w.ldlt, i + k * n) * (load<B>(w.ldlt, j + k * n) * load<B>(w.ldlt, k + k * n));
+        store(w.ldlt, i + j * n, a * inv);
+      }
     }
-    const B inv = B(1.0) / pivot;
-    store(w.ldlt, j + j * n, pivot);
-    store(w.inv_d, j, inv);
-    for (int i = j + 1; i < n; ++i) {
-      B a = load<B>(w.M, i + j * n);
-      for (int k = 0; k < j; ++k)
-        a = a - load<B>(w.ldlt, i + k * n) * (load<B>(w.ldlt, j + k * n) * load<B>(w.ldlt, k + k * n));
-      store(w.ldlt, i + j * n, a * inv);
+    for (int i = 0; i < n; ++i) {
+      B a = load<B>(x, i);
+      for (int k = 0; k < i; ++k) a = a - load<B>(w.ldlt, i + k * n) * load<B>(x, k);
+      store(x, i, a);
     }
-  }
-  for (int i = 0; i < n; ++i) {
-    B a = load<B>(x, i);
-    for (int k = 0; k < i; ++k) a = a - load<B>(w.ldlt, i + k * n) * load<B>(x, k);
-    store(x, i, a);
-  }
-  for (int i = n - 1; i >= 0; --i) {
-    B a = load<B>(x, i) * load<B>(w.inv_d, i);
-    for (int k = i + 1; k < n; ++k) a = a - load<B>(w.ldlt, k + i * n) * load<B>(x, k);
-    store(x, i, a);
+    for (int i = n - 1; i >= 0; --i) {
+      B a = load<B>(x, i) * load<B>(w.inv_d, i);
+      for (int k = i + 1; k < n; ++k) a = a - load<B>(w.ldlt, k + i * n) * load<B>(x, k);
+      store(x, i, a);
+    }
   }
 }
 
