@@ -125,6 +125,15 @@ inline CliOutput run_shell(const std::string& command_line, const std::string& t
   return o;
 }
 
+// A copy of the armtune binary in a folder of its own (under scratch_dir()), without the modules
+// that sit beside it (cli/module_loader.hpp): what a broken installation runs. Quoted for a shell.
+inline std::string armtune_without_modules() {
+  const std::filesystem::path alone = scratch_dir() / "alone";
+  std::filesystem::create_directories(alone);
+  std::filesystem::copy_file(ARMTUNE_CLI, alone / "armtune", std::filesystem::copy_options::overwrite_existing);
+  return "'" + (alone / "armtune").string() + "'";
+}
+
 // Runs `armtune <args>` as run_shell does.
 inline CliOutput run_cli(const std::string& args, const std::string& tag) {
   return run_shell("'" + std::string(ARMTUNE_CLI) + "' " + args, tag);

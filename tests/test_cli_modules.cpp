@@ -92,16 +92,13 @@ TEST(CliModules, ASweepFitsThroughTheModuleAndABinaryWithoutItRefuses) {
     EXPECT_NE(c.value("report", "").find("Ceres Solver Report"), std::string::npos) << c.dump();
   }
 
-  const fs::path alone = test::scratch_dir() / "alone";
-  fs::create_directories(alone);
-  fs::copy_file(ARMTUNE_CLI, alone / "armtune", fs::copy_options::overwrite_existing);
+  const std::string alone = test::armtune_without_modules();
   const fs::path none = test::scratch_dir() / "sweep_no_module";
-  const test::CliOutput bad =
-      test::run_shell("'" + (alone / "armtune").string() + "' " + kSweep + " --out '" + none.string() + "'", "alone");
+  const test::CliOutput bad = test::run_shell(alone + " " + kSweep + " --out '" + none.string() + "'", "alone");
   EXPECT_EQ(bad.code, 2) << bad.out << bad.err;
   EXPECT_NE(bad.err.find("sweep-boundary: cannot load the module armtune_curve_fit.so"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(none));
-  const test::CliOutput plain = test::run_shell("'" + (alone / "armtune").string() + "' --version", "alone_version");
+  const test::CliOutput plain = test::run_shell(alone + " --version", "alone_version");
   EXPECT_EQ(plain.code, 0) << "commands that fit nothing run without the module";
 }
 

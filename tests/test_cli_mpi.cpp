@@ -107,12 +107,9 @@ TEST(CliMpi, TheModuleIsLoadedOnlyUnderMpi) {
   const test::CliOutput deps = test::run_shell("readelf -d " + test::armtune_bin(), "readelf");
   ASSERT_EQ(deps.code, 0) << deps.err;
   EXPECT_EQ(deps.out.find("libmpi"), std::string::npos) << "the binary must not need Open MPI";
-  const fs::path alone = test::scratch_dir() / "alone";
-  fs::create_directories(alone);
-  fs::copy_file(ARMTUNE_CLI, alone / "armtune", fs::copy_options::overwrite_existing);
   const fs::path d = test::scratch_dir() / "study_no_module";
   const test::CliOutput r =
-      test::run_shell((alone / "armtune").string() + " " + kStudy + test::out_flag(d) + " --mpi", "no_module");
+      test::run_shell(test::armtune_without_modules() + " " + kStudy + test::out_flag(d) + " --mpi", "no_module");
   EXPECT_EQ(r.code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("--mpi: cannot load the module armtune_mpi.so"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d));
